@@ -1,0 +1,150 @@
+"""Shared helpers for the Blender tests (not a test module itself)."""
+import atexit
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import bpy
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+SHARED = os.path.normpath(os.path.join(ROOT, "..", "shared"))
+SYSTEM_PYTHON = "/usr/bin/python3"   # the Python with numpy, for the project's scripts
+MAKE_SAMPLE_HEAD = os.path.join(ROOT, "scripts", "make_sample_head.py")
+
+GEOMETRIC_NAMES = (
+    "mouth_corner_L", "mouth_corner_R", "eye_outer_L", "eye_outer_R",
+    "eye_inner_L", "eye_inner_R", "nose_tip", "nose_wing_L", "nose_wing_R",
+    "ear_root_L", "ear_root_R", "jaw_hinge_L", "jaw_hinge_R")
+
+# OBJ file (x, y, z) -> Blender (x, -z, y): what import_scene.obj does with
+# axis_forward='-Z', axis_up='Y'.
+OBJ_TO_BLENDER = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+
+if os.path.join(ROOT, "addon") not in sys.path:
+    sys.path.insert(0, os.path.join(ROOT, "addon"))
+import facerig  # noqa: E402
+
+
+def fresh_scene():
+    """An empty scene, with the add-on's classes registered."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    facerig.register()
+
+
+_sample_dir = None
+_sample_error = None
+
+
+def sample_head():
+    """(obj path, reference landmark path) of the sample head, generated once per run.
+
+    Skips the calling test when scripts/make_sample_head.py is missing or fails.
+    """
+    global _sample_dir, _sample_error
+    if _sample_dir is None and _sample_error is None:
+        if not os.path.isfile(MAKE_SAMPLE_HEAD):
+            _sample_error = "scripts/make_sample_head.py does not exist yet: sample head tests skipped"
+        elif not os.access(SYSTEM_PYTHON, os.X_OK):
+            _sample_error = "%s (the Python with numpy) not found: sample head tests skipped" % SYSTEM_PYTHON
+        else:
+            out = tempfile.mkdtemp(prefix="facerig_sample_")
+            atexit.register(shutil.rmtree, out, True)
+            proc = subprocess.run([SYSTEM_PYTHON, MAKE_SAMPLE_HEAD, out], stdin=subprocess.DEVNULL,
+                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            if proc.returncode != 0:
+                raise AssertionError("make_sample_head.py failed (%d):\n%s" % (proc.returncode, proc.stdout))
+            _sample_dir = out
+    if _sample_error:
+        raise unittest.SkipTest(_sample_error)
+    return (os.path.join(_sample_dir, "sample_head.obj"),
+            os.path.join(_sample_dir, "sample_head.landmarks.json"))
+
+
+def shared_path(*parts):
+    """A path inside ../shared; skips the calling test when ../shared is absent."""
+    if not os.path.isdir(SHARED):
+        raise unittest.SkipTest("../shared not found (%s): shared-data test skipped" % SHARED)
+    path = os.path.join(SHARED, *parts)
+    if not os.path.exists(path):
+        raise unittest.SkipTest("%s not found in ../shared: test skipped" % os.path.join(*parts))
+    return path
+
+
+def import_obj(path):
+    """Imports an OBJ as one mesh object (Blender's importer, +Y up / -Z forward)."""
+    before = set(bpy.data.objects)
+    bpy.ops.import_scene.obj(filepath=path, axis_forward='-Z', axis_up='Y',
+                             use_split_objects=False, use_split_groups=False,
+                             use_image_search=False)
+    new = [o for o in bpy.data.objects if o not in before and o.type == 'MESH']
+    assert len(new) == 1, "expected one mesh from %s, got %s" % (path, [o.name for o in new])
+    obj = new[0]
+    bpy.context.view_layer.objects.active = obj
+    obj.select_set(True)
+    bpy.context.view_layer.update()
+    return obj
+
+
+def reference_points(path, matrix=None):
+    """{name: (3,) numpy in Blender world coordinates (times matrix)} for the non-null reference points."""
+    import json
+    with open(path) as f:
+        doc = json.load(f)
+    out = {}
+    for name, lm in doc["landmarks"].items():
+        if lm is None:
+            continue
+        p = OBJ_TO_BLENDER @ np.asarray(lm["xyz"], dtype=float)
+        if matrix is not None:
+            p = matrix[:3, :3] @ p + matrix[:3, 3]
+        out[name] = p
+    return out
+
+
+def inter_ocular(points):
+    return float(np.linalg.norm(points["eye_outer_L"] - points["eye_outer_R"]))
+
+
+def landmark_errors(found, ref):
+    """{name: error / reference inter-ocular distance} for the geometric names in ref; None when missing."""
+    iod = inter_ocular(ref)
+    errors = {}
+    for name in GEOMETRIC_NAMES:
+        if name not in ref:
+            continue
+        p = found.get(name)
+        errors[name] = None if p is None else float(np.linalg.norm(np.asarray(p) - ref[name])) / iod
+    return errors
+
+
+def print_errors(title, errors):
+    print("\n  %s (error / inter-ocular distance):" % title)
+    for name, e in errors.items():
+        print("    %-16s %s" % (name, "missing" if e is None else "%6.2f %%" % (100 * e)))
+
+
+def world_landmarks(result, obj=None):
+    """{name: (3,) numpy world position} from an api result (local space -> world when obj is given)."""
+    m = np.array(obj.matrix_world).reshape(4, 4) if obj is not None else None
+    out = {}
+    for name, lm in result["landmarks"].items():
+        if lm is None:
+            out[name] = None
+            continue
+        p = np.asarray(lm["xyz"], dtype=float)
+        out[name] = p if m is None else m[:3, :3] @ p + m[:3, 3]
+    return out
+
+
+def scene_state():
+    """A snapshot of every object: name -> (type, world matrix, custom properties)."""
+    state = {}
+    for o in bpy.data.objects:
+        props = {k: (o[k] if isinstance(o[k], (int, float, str)) else repr(o[k])) for k in o.keys()}
+        state[o.name] = (o.type, tuple(tuple(r) for r in o.matrix_world), props)
+    return state

@@ -1,0 +1,205 @@
+// Benchmarks of the detector: each stage on the Lee Perry-Smith scan (8.8k
+// vertices), the whole detector on the scan and on the ICT head (26.7k), and
+// a scaling series of the scan subdivided 1-to-4 up to ~2.2M vertices.
+// Meshes come from ../shared/data beside the source tree; without it every
+// benchmark is skipped with an error.
+//
+//   build-tests/bin/facerig_bench --benchmark_min_time=0.2
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "facerig/frame.hpp"
+#include "facerig/geometry.hpp"
+#include "facerig/landmarks.hpp"
+#include "facerig/obj_reader.hpp"
+#include "facerig/topology.hpp"
+
+namespace {
+
+using namespace facerig;
+
+const std::string kScan = "lee_perry_smith/lee_perry_smith.obj";
+const std::string kIct = "ict_facekit/neutral.obj";
+
+std::string shared_path(const std::string& relative) {
+  return std::string(FACERIG_SOURCE_DIR) + "/../shared/data/" + relative;
+}
+
+// Read once per run; null when the file is not there.
+const Mesh* load(const std::string& relative) {
+  static std::map<std::string, std::unique_ptr<Mesh>> cache;
+  auto it = cache.find(relative);
+  if (it != cache.end()) return it->second.get();
+  const std::string path = shared_path(relative);
+  auto& slot = cache[relative];
+  if (std::filesystem::exists(path)) slot = std::make_unique<Mesh>(read_obj(path));
+  return slot.get();
+}
+
+bool require(benchmark::State& state, const Mesh* mesh, const std::string& relative) {
+  if (mesh) return true;
+  state.SkipWithError(("../shared not found: " + shared_path(relative)).c_str());
+  return false;
+}
+
+// Midpoint subdivision, 1 triangle -> 4, positions only (UVs and materials
+// dropped). Each edge gets one new vertex shared by both its triangles, so
+// V' = V + E (about 4 V on a closed surface) and T' = 4 T.
+Mesh subdivide(const Mesh& in) {
+  const Eigen::Index V = in.vertices.rows(), T = in.triangles.rows();
+  std::unordered_map<uint64_t, int> midpoint;
+  midpoint.reserve(static_cast<size_t>(3 * T / 2 + 16));
+  std::vector<Vec3> added;
+  added.reserve(static_cast<size_t>(3 * T / 2 + 16));
+  auto mid = [&](int a, int b) {
+    const uint64_t key = (uint64_t(std::min(a, b)) << 32) | uint32_t(std::max(a, b));
+    auto [it, fresh] = midpoint.try_emplace(key, static_cast<int>(V + Eigen::Index(added.size())));
+    if (fresh) added.push_back(0.5 * (in.vertices.row(a) + in.vertices.row(b)).transpose());
+    return it->second;
+  };
+  Mesh out;
+  out.triangles.resize(4 * T, 3);
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const int a = in.triangles(t, 0), b = in.triangles(t, 1), c = in.triangles(t, 2);
+    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    out.triangles.row(4 * t + 0) << a, ab, ca;
+    out.triangles.row(4 * t + 1) << b, bc, ab;
+    out.triangles.row(4 * t + 2) << c, ca, bc;
+    out.triangles.row(4 * t + 3) << ab, bc, ca;
+  }
+  out.vertices.resize(V + Eigen::Index(added.size()), 3);
+  out.vertices.topRows(V) = in.vertices;
+  for (size_t i = 0; i < added.size(); ++i) out.vertices.row(V + Eigen::Index(i)) = added[i].transpose();
+  return out;
+}
+
+// The scan subdivided `level` times (0 = as read), built on first use.
+const Mesh* scan_level(int level) {
+  static std::vector<std::unique_ptr<Mesh>> levels;
+  const Mesh* base = load(kScan);
+  if (!base) return nullptr;
+  if (levels.empty()) levels.push_back(std::make_unique<Mesh>(*base));
+  while (static_cast<int>(levels.size()) <= level) levels.push_back(std::make_unique<Mesh>(subdivide(*levels.back())));
+  return levels[static_cast<size_t>(level)].get();
+}
+
+// The scan's analysis (topology, fields, skin, frame, visible skin), so each
+// stage can be timed alone on the inputs the detector would give it.
+const SurfaceAnalysis* scan_analysis() {
+  static std::unique_ptr<SurfaceAnalysis> a;
+  if (!a && load(kScan)) a = std::make_unique<SurfaceAnalysis>(analyse_surface(*load(kScan), {}));
+  return a.get();
+}
+
+void set_size_counters(benchmark::State& state, const Mesh& m) {
+  state.counters["vertices"] = static_cast<double>(m.vertices.rows());
+  state.counters["triangles"] = static_cast<double>(m.triangles.rows());
+}
+
+// ---- stages on the scan ------------------------------------------------------
+
+void BM_Scan_BuildTopology(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  const double tol = default_weld_tolerance(*m);
+  for (auto _ : state) benchmark::DoNotOptimize(build_topology(*m, tol));
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_BuildTopology)->Unit(benchmark::kMillisecond);
+
+void BM_Scan_ComputeSurfaceFields(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  const SurfaceAnalysis& a = *scan_analysis();
+  for (auto _ : state) benchmark::DoNotOptimize(compute_surface_fields(*m, a.topology));
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_ComputeSurfaceFields)->Unit(benchmark::kMillisecond);
+
+void BM_Scan_DetectFrame(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  const SurfaceAnalysis& a = *scan_analysis();
+  for (auto _ : state) benchmark::DoNotOptimize(detect_frame(*m, a.topology, a.skin, {}));
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_DetectFrame)->Unit(benchmark::kMillisecond);
+
+void BM_Scan_FrontVisibleSkin(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  const SurfaceAnalysis& a = *scan_analysis();
+  for (auto _ : state) benchmark::DoNotOptimize(front_visible_skin(*m, a.topology, a.skin, a.frame));
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_FrontVisibleSkin)->Unit(benchmark::kMillisecond);
+
+void BM_Scan_FindGeometricLandmarks(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  const SurfaceAnalysis& a = *scan_analysis();
+  const GeometricOptions options;
+  for (auto _ : state) benchmark::DoNotOptimize(find_geometric_landmarks(*m, a, options));
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_FindGeometricLandmarks)->Unit(benchmark::kMillisecond);
+
+// ---- the whole detector ------------------------------------------------------
+
+void detect_on(benchmark::State& state, const std::string& relative) {
+  const Mesh* m = load(relative);
+  if (!require(state, m, relative)) return;
+  for (auto _ : state) benchmark::DoNotOptimize(detect_landmarks(*m));
+  set_size_counters(state, *m);
+}
+
+void BM_Scan_DetectLandmarks(benchmark::State& state) { detect_on(state, kScan); }
+BENCHMARK(BM_Scan_DetectLandmarks)->Unit(benchmark::kMillisecond);
+
+void BM_Ict_DetectLandmarks(benchmark::State& state) { detect_on(state, kIct); }
+BENCHMARK(BM_Ict_DetectLandmarks)->Unit(benchmark::kMillisecond);
+
+// ---- scaling: the scan subdivided 0..4 times (8.8k .. ~2.2M vertices) ---------
+
+void BM_Scaling_DetectLandmarks(benchmark::State& state) {
+  const Mesh* m = scan_level(static_cast<int>(state.range(0)));
+  if (!require(state, m, kScan)) return;
+  std::map<std::string, double> stage_ms;  // per-stage time, summed over iterations
+  for (auto _ : state) {
+    const Detection d = detect_landmarks(*m);
+    for (const auto& [stage, ms] : d.timings_ms) stage_ms[stage] += ms;
+    benchmark::DoNotOptimize(d.landmarks);
+  }
+  state.SetComplexityN(static_cast<int64_t>(m->vertices.rows()));
+  set_size_counters(state, *m);
+  // Where the time goes at this size (milliseconds per detection).
+  for (const auto& [stage, ms] : stage_ms) {
+    if (stage == "total") continue;
+    std::string name = "ms_" + stage;
+    for (char& c : name)
+      if (c == ' ') c = '_';
+    state.counters[name] = benchmark::Counter(ms / double(state.iterations()));
+  }
+  // Peak resident memory of the process so far, which (the series running
+  // in increasing size) is the largest mesh's detection plus the smaller
+  // levels kept for reuse (about a third of the largest level's arrays).
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_MiB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+BENCHMARK(BM_Scaling_DetectLandmarks)
+    ->DenseRange(0, 4)
+    ->Unit(benchmark::kMillisecond)
+    ->Complexity();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,60 @@
+#pragma once
+// The search of paper section 2.1: seeds placed by facial proportion, regions
+// grown ring by ring from them, candidate tests on every reached vertex.
+// Shared by the feature finders (eye_corners, mouth_corners, nose, ears).
+#include <vector>
+
+#include "facerig/cluster.hpp"
+#include "facerig/landmarks.hpp"
+#include "facerig/region_grow.hpp"
+
+namespace facerig {
+
+struct SearchContext {
+  const Mesh& mesh;
+  const SurfaceAnalysis& analysis;
+  const GeometricOptions& options;
+  std::vector<SearchTrace>* traces = nullptr;  // optional record of every search
+
+  const HeadFrame& frame() const { return analysis.frame; }
+  double unit() const { return analysis.frame.width; }  // every length is a fraction of this
+  Vec3 local(int v) const { return analysis.frame.local(mesh.vertices.row(v).transpose()); }
+};
+
+// The vertex of `allowed` nearest to frame-local (x, y) as seen from the
+// front, preferring the frontmost where several project close together.
+int place_seed(const SearchContext& ctx, double x, double y, const std::vector<char>& allowed);
+
+// The region of paper fig. 2 around a seed, limited to `allowed` vertices.
+GrownRegion search_region(const SearchContext& ctx, int seed, double radius, const std::vector<char>& allowed);
+
+// The fastest-folding seen vertices of the region, covering the share
+// 1 - quantile of its seen surface area: the geometric candidates. Regions
+// grow over the whole skin (a fold that hides a strip of skin must not cut
+// the region apart) and only the candidates need to be seen.
+std::vector<int> geometric_candidates(const SearchContext& ctx, const GrownRegion& region, double quantile,
+                                      const std::vector<char>& seen);
+
+// Clusters the candidates with the threshold of GeometricOptions, widened to
+// 1.5 edge lengths of the region where the mesh is coarse (otherwise a
+// coarse mesh's candidates would never merge).
+std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegion& region,
+                                       const std::vector<int>& candidates);
+
+// The members of the horizontal slit (eye opening, mouth line) among the
+// clusters: the cluster spanning the widest range along the left axis, joined
+// with the clusters lying along its line (see GeometricOptions::slit_band).
+std::vector<int> widest_slit(const SearchContext& ctx, const std::vector<Cluster>& clusters);
+
+// Records a search when the caller asked for traces.
+void trace(const SearchContext& ctx, const std::string& feature, const GrownRegion& region,
+           const std::vector<int>& candidates, const std::vector<int>& chosen);
+
+// Fills a found landmark at vertex v with the given confidence.
+LandmarkPoint point_at(const Mesh& mesh, int v, double confidence);
+LandmarkPoint missing(const std::string& reason);
+
+// Value below which a fraction q of `values` lies.
+double quantile(std::vector<double> values, double q);
+
+}  // namespace facerig

@@ -1,0 +1,47 @@
+#pragma once
+// Who touches whom: welded vertices, one-ring neighbours, incident triangles,
+// open boundaries and connected parts. Kept as flat arrays (CSR) rather than
+// a halfedge mesh because studio meshes are often non-manifold, which a
+// halfedge structure cannot hold without splitting the user's vertices.
+#include <vector>
+
+#include "facerig/mesh.hpp"
+
+namespace facerig {
+
+struct Topology {
+  // Coincident vertices (UV seams, duplicates) are welded: each vertex points
+  // to the representative that stands for all copies at its position.
+  std::vector<int> representative;
+  // One-ring of each representative: ring[ring_offsets[v] .. ring_offsets[v+1]).
+  std::vector<int> ring_offsets, ring;
+  // Triangles around each representative, same layout.
+  std::vector<int> face_offsets, faces;
+  // Representative lies on an open boundary or a non-manifold edge.
+  std::vector<char> boundary;
+  // Connected part of every vertex (copies share their representative's part).
+  std::vector<int> part;
+  int part_count = 0;
+
+  int vertex_count() const { return static_cast<int>(representative.size()); }
+  template <class F> void for_each_neighbour(int v, F&& f) const {
+    for (int k = ring_offsets[v]; k < ring_offsets[v + 1]; ++k) f(ring[k]);
+  }
+};
+
+// weld_tolerance: vertices closer than this (in mesh units) become one.
+Topology build_topology(const Mesh& mesh, double weld_tolerance);
+
+// The triangle's corners after welding.
+Eigen::Vector3i welded_triangle(const Mesh& mesh, const Topology& topo, Eigen::Index t);
+
+// Surface area of each part (index = part id).
+std::vector<double> part_areas(const Mesh& mesh, const Topology& topo);
+
+// Per part: 1 when the part has no open boundary (an eyeball, a tooth).
+std::vector<char> closed_parts(const Topology& topo);
+
+// A tolerance that welds only what is really coincident, for any scale.
+double default_weld_tolerance(const Mesh& mesh);
+
+}  // namespace facerig

@@ -1,0 +1,110 @@
+// The detector's pipeline: surface -> frame -> visible skin -> features, with
+// a second pass in a frame levelled by the first pass's eyes and mouth.
+#include <chrono>
+#include <cmath>
+
+#include "facerig/features.hpp"
+#include "facerig/landmarks.hpp"
+#include "facerig/visibility.hpp"
+
+namespace facerig {
+namespace {
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    return ms;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+Vec3 midpoint(const Landmarks& l, Landmark a, Landmark b) { return 0.5 * (l[a].position + l[b].position); }
+
+// How far (radians) the eyes lean back behind the mouth in this frame; NaN
+// when the first pass did not find them.
+double face_lean(const Landmarks& l, const HeadFrame& f) {
+  for (Landmark k : {Landmark::eye_inner_L, Landmark::eye_inner_R, Landmark::eye_outer_L, Landmark::eye_outer_R,
+                     Landmark::mouth_corner_L, Landmark::mouth_corner_R})
+    if (!l[k].found) return std::nan("");
+  const Vec3 eyes = 0.5 * (midpoint(l, Landmark::eye_inner_L, Landmark::eye_inner_R) +
+                           midpoint(l, Landmark::eye_outer_L, Landmark::eye_outer_R));
+  const Vec3 v = eyes - midpoint(l, Landmark::mouth_corner_L, Landmark::mouth_corner_R);
+  return std::atan2(-v.dot(f.front), v.dot(f.up));
+}
+
+}  // namespace
+
+std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                                     const HeadFrame& frame) {
+  // A 1/300-width buffer resolves eye corners; the tolerance lets vertices on
+  // steep flanks (nose sides) count as seen. The skin and the closed parts
+  // (eyeballs, teeth) occlude: they hide the sockets behind them. Open parts
+  // (lashes, the thin shells some heads lay over the eyes) would hide the lids.
+  const double pixel = frame.width / 300.0;
+  std::vector<char> occluders = skin;
+  const std::vector<char> closed = closed_parts(topo);
+  for (size_t v = 0; v < occluders.size(); ++v) occluders[v] = occluders[v] || closed[topo.part[v]];
+  std::vector<char> seen = visible_along(mesh, frame.front, frame.up, pixel, 2.0 * pixel, &occluders);
+  for (size_t v = 0; v < seen.size(); ++v) seen[v] = seen[v] && skin[v];
+  return seen;
+}
+
+SurfaceAnalysis analyse_surface(const Mesh& mesh, const FrameOptions& options, Timings* timings) {
+  Stopwatch clock;
+  auto lap = [&](const char* stage) {
+    if (timings) timings->emplace_back(stage, clock.lap());
+  };
+  SurfaceAnalysis a;
+  a.topology = build_topology(mesh, default_weld_tolerance(mesh));
+  lap("topology");
+  a.fields = compute_surface_fields(mesh, a.topology);
+  lap("curvature");
+  a.skin = largest_part_mask(mesh, a.topology);
+  a.frame = detect_frame(mesh, a.topology, a.skin, options);
+  lap("frame");
+  a.front = front_visible_skin(mesh, a.topology, a.skin, a.frame);
+  lap("visibility");
+  return a;
+}
+
+Landmarks find_geometric_landmarks(const Mesh& mesh, const SurfaceAnalysis& analysis, const GeometricOptions& options,
+                                   std::vector<SearchTrace>* traces) {
+  const SearchContext ctx{mesh, analysis, options, traces};
+  Landmarks out;
+  find_nose(ctx, out);
+  find_eye_corners(ctx, out);
+  find_mouth_corners(ctx, out);
+  find_ears(ctx, out);
+  for (int i = kGeometricCount; i < kLandmarkCount; ++i)
+    out.points[i] = missing("texture landmarks are not detected yet");
+  return out;
+}
+
+Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options) {
+  Detection d;
+  Stopwatch total;
+  validate(mesh);
+  d.analysis = analyse_surface(mesh, options.frame, &d.timings_ms);
+  Stopwatch clock;
+  d.landmarks = find_geometric_landmarks(mesh, d.analysis, options.geometric, &d.traces);
+  d.timings_ms.emplace_back("search", clock.lap());
+  const bool hinted = options.frame.up_hint && options.frame.front_hint;
+  const double lean = face_lean(d.landmarks, d.analysis.frame);
+  if (options.refine_pitch && !hinted && std::isfinite(lean)) {
+    const double pitch = lean - options.geometric.face_lean_degrees * M_PI / 180.0;
+    d.analysis.frame = pitch_frame(d.analysis.frame, pitch, mesh, d.analysis.skin);
+    d.analysis.front = front_visible_skin(mesh, d.analysis.topology, d.analysis.skin, d.analysis.frame);
+    d.traces.clear();
+    d.landmarks = find_geometric_landmarks(mesh, d.analysis, options.geometric, &d.traces);
+    d.timings_ms.emplace_back("levelled search", clock.lap());
+  }
+  d.timings_ms.emplace_back("total", total.lap());
+  return d;
+}
+
+}  // namespace facerig

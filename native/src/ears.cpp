@@ -1,0 +1,173 @@
+// Ear roots and jaw hinges. The outer ear is the patch at the side of the
+// head that stands out of the skull's surface: the skull there is fitted as a
+// plane to the ring of skin around the ear, and what rises clearly above it is
+// the ear. The root is the ear's front edge at mid-ear height (by the
+// tragus); the hinge is where the lobe's lower end meets the head. A mesh
+// whose sides end in an open rim (a face mask) has no ears to find.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+#include "facerig/features.hpp"
+
+namespace facerig {
+namespace {
+
+// The most lateral skin vertex at about nose height, behind the face.
+int ear_seed(const SearchContext& ctx, int side) {
+  const auto& topo = ctx.analysis.topology;
+  int seed = -1;
+  for (int v = 0; v < topo.vertex_count(); ++v) {
+    if (!ctx.analysis.skin[v] || topo.representative[v] != v) continue;
+    const Vec3 l = ctx.local(v);
+    if (std::abs(l.y()) > 0.1 * ctx.unit() || l.z() > -0.3 * ctx.unit()) continue;
+    if (seed < 0 || side * l.x() > side * ctx.local(seed).x()) seed = v;
+  }
+  return seed;
+}
+
+// Height of each region vertex above the skull: the lateral offset fitted
+// (least squares) as a quadratic in height and depth, first to the region's
+// outer ring (skull, no ear), then refitted a few times to every vertex
+// lying close to the previous fit, so the skull right under the ear shapes
+// the fit and the ear and the deep concha do not.
+std::vector<double> height_above_skull(const SearchContext& ctx, const GrownRegion& region, int side, double radius) {
+  const Vec3 seed = ctx.local(region.vertices.front());
+  auto terms = [&](const Vec3& l) {
+    const double y = (l.y() - seed.y()) / radius, z = (l.z() - seed.z()) / radius;
+    return Eigen::Matrix<double, 1, 6>(1.0, y, z, y * y, z * z, y * z);
+  };
+  std::vector<double> h(region.vertices.size(), 0.0);
+  std::vector<char> use(region.vertices.size());
+  for (size_t i = 0; i < region.vertices.size(); ++i)
+    use[i] = (ctx.local(region.vertices[i]) - seed).norm() > 0.75 * radius;
+  const double close = 0.01 * ctx.unit();
+  for (int round = 0; round < 4; ++round) {
+    const long n = std::count(use.begin(), use.end(), 1);
+    if (n < 12) return h;
+    Eigen::MatrixXd A(n, 6);
+    Eigen::VectorXd b(n);
+    for (size_t i = 0, k = 0; i < region.vertices.size(); ++i) {
+      if (!use[i]) continue;
+      const Vec3 l = ctx.local(region.vertices[i]);
+      A.row(k) = terms(l);
+      b[k++] = side * l.x();
+    }
+    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+    for (size_t i = 0; i < region.vertices.size(); ++i) {
+      const Vec3 l = ctx.local(region.vertices[i]);
+      h[i] = side * l.x() - terms(l).dot(c);
+      use[i] = std::abs(h[i]) < close;
+    }
+  }
+  return h;
+}
+
+// Convex hull of 2-D points (Andrew's monotone chain), counter-clockwise.
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// The most forward x where the closed outline crosses height y.
+double front_edge_at(const std::vector<Eigen::Vector2d>& outline, double y) {
+  double best = -1e300;
+  for (size_t i = 0; i < outline.size(); ++i) {
+    const auto& a = outline[i];
+    const auto& b = outline[(i + 1) % outline.size()];
+    if ((a.y() - y) * (b.y() - y) > 0 || a.y() == b.y()) continue;
+    best = std::max(best, a.x() + (y - a.y()) / (b.y() - a.y()) * (b.x() - a.x()));
+  }
+  return best;
+}
+
+// Of the vertices that project (side view) within `snap` of `at`, the one
+// farthest out to the side: the surface a viewer of that side sees there.
+int outermost_near(const SearchContext& ctx, const std::vector<int>& vertices, const Eigen::Vector2d& at, double snap,
+                   int side) {
+  int best = -1, nearest = -1;
+  double nearest_d = 1e300;
+  for (int v : vertices) {
+    const Vec3 l = ctx.local(v);
+    const double d = std::hypot(l.z() - at.x(), l.y() - at.y());
+    if (d < nearest_d) { nearest_d = d; nearest = v; }
+    if (d < snap && (best < 0 || side * l.x() > side * ctx.local(best).x())) best = v;
+  }
+  return best >= 0 ? best : nearest;
+}
+
+}  // namespace
+
+void find_ears(const SearchContext& ctx, Landmarks& out) {
+  const auto& o = ctx.options;
+  for (int side : {+1, -1}) {
+    const Landmark root = side > 0 ? Landmark::ear_root_L : Landmark::ear_root_R;
+    const Landmark hinge = side > 0 ? Landmark::jaw_hinge_L : Landmark::jaw_hinge_R;
+    const int seed = ear_seed(ctx, side);
+    if (seed < 0 || ctx.analysis.topology.boundary[seed] || ctx.local(seed).z() > -0.45 * ctx.unit()) {
+      out[root] = out[hinge] = missing("the mesh has no ear on this side (its surface ends before the side of the head)");
+      continue;
+    }
+    const double radius = o.ear_radius * ctx.unit();
+    const GrownRegion region = search_region(ctx, seed, o.ear_radius, ctx.analysis.skin);
+    const std::vector<double> h = height_above_skull(ctx, region, side, radius);
+    // The ear: the connected patch standing out of the skull around the most
+    // protruding vertex (what else stands out is a fitting error).
+    // The threshold follows the ear's own height, so the skull's bulges
+    // beside a large ear do not join it.
+    std::vector<char> raised(ctx.analysis.skin.size(), 0);
+    const size_t top = static_cast<size_t>(std::max_element(h.begin(), h.end()) - h.begin());
+    const double threshold = std::max(o.ear_height * ctx.unit(), o.ear_height_share * h[top]);
+    for (size_t i = 0; i < region.vertices.size(); ++i) raised[region.vertices[i]] = h[i] > threshold;
+    const GrownRegion patch = grow_region(ctx.mesh, ctx.analysis.topology, region.vertices[top], radius, &raised);
+    std::vector<char> in_ear(raised.size(), 0);
+    for (int v : patch.vertices) in_ear[v] = 1;
+    std::vector<int> ear, skull;
+    for (int v : region.vertices) (in_ear[v] ? ear : skull).push_back(v);
+    double lo = 1e300, hi = -1e300;
+    for (int v : ear) {
+      lo = std::min(lo, ctx.local(v).y());
+      hi = std::max(hi, ctx.local(v).y());
+    }
+    if (ear.size() < 8 || hi - lo < o.ear_min_length * ctx.unit()) {
+      out[root] = out[hinge] = missing("no ear stands out at the side of the head");
+      continue;
+    }
+    trace(ctx, side > 0 ? "ear_L" : "ear_R", region, ear, skull);
+    // Seen from the side, the ear's outline (convex hull: it spans the deep
+    // concha too) has the root on its front edge at mid-height and the hinge
+    // at its lower front end, where the lobe meets the cheek.
+    std::vector<Eigen::Vector2d> outline;  // (forward, up)
+    for (int v : ear) outline.emplace_back(ctx.local(v).z(), ctx.local(v).y());
+    outline = convex_hull(outline);
+    const double mid = 0.5 * (lo + hi);
+    const Eigen::Vector2d root_at(front_edge_at(outline, mid), mid);
+    // The lobe's lower attachment: level with the ear's lowest point, just in
+    // front of the ear's front edge, where the jaw's ramus rises.
+    const Eigen::Vector2d hinge_at(root_at.x() + o.hinge_forward * ctx.unit(), lo - o.hinge_drop * ctx.unit());
+    const double snap = 0.03 * ctx.unit();
+    const int r = outermost_near(ctx, region.vertices, root_at, snap, side);
+    // The hinge is on the head, not on the free lobe hanging beside it.
+    const int h_v = outermost_near(ctx, skull, hinge_at, snap, side);
+    const double confidence = std::min(1.0, (hi - lo) / (0.3 * ctx.unit()));
+    out[root] = r < 0 ? missing("the ear's front edge was not found") : point_at(ctx.mesh, r, confidence);
+    out[hinge] = h_v < 0 ? missing("the ear lobe's attachment was not found") : point_at(ctx.mesh, h_v, confidence);
+  }
+}
+
+}  // namespace facerig

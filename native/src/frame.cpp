@@ -1,0 +1,221 @@
+#include "facerig/frame.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "facerig/surface_samples.hpp"
+#include "facerig/symmetry.hpp"
+
+namespace facerig {
+namespace {
+
+std::vector<int> skin_vertices(const Topology& topo, const std::vector<char>& skin) {
+  std::vector<int> out;
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (skin[v] && topo.representative[v] == v) out.push_back(v);
+  return out;
+}
+
+Vec3 row(const Mesh& m, int v) { return m.vertices.row(v).transpose(); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+struct Protrusion {
+  double score = -1;
+  Vec3 tip = Vec3::Zero();
+};
+
+// How far the extreme point along d stands out of the surface around it,
+// seen along d: the depth of an annulus around it, in the sector where it
+// falls away least. A nose falls away in every direction by a centimetre or
+// more; the round back of the skull by millimetres; a rim (an open neck, the
+// edge of a face mask) has sectors with no surface at all and is rejected.
+Protrusion protrusion(const std::vector<Vec3>& pts, const Vec3& d, const MirrorPlane& plane, double rms) {
+  Protrusion best;
+  double top = -1e300;
+  for (const Vec3& p : pts) {
+    if (std::abs((p - plane.point).dot(plane.normal)) > 0.1 * rms) continue;
+    if (d.dot(p) > top) { top = d.dot(p); best.tip = p; }
+  }
+  if (top == -1e300) return best;
+  const Vec3 a = d.unitOrthogonal(), b = d.cross(a);
+  constexpr int kSectors = 8;
+  std::vector<double> deficits[kSectors];
+  for (const Vec3& p : pts) {
+    const Vec3 q = p - best.tip;
+    const double along = q.dot(d);
+    const Vec3 side = q - along * d;
+    const double lateral = side.norm();
+    // Only the surface around the tip: the far side of the head also lies
+    // at this lateral distance.
+    if (lateral < 0.08 * rms || lateral > 0.2 * rms || q.norm() > 0.35 * rms) continue;
+    const double angle = std::atan2(side.dot(b), side.dot(a)) + M_PI;
+    deficits[std::min(kSectors - 1, static_cast<int>(angle / (2 * M_PI) * kSectors))].push_back(-along);
+  }
+  double least = 1e300;
+  for (auto& sector : deficits) {
+    if (sector.size() < 3) return best;
+    least = std::min(least, median(sector));
+  }
+  best.score = least;
+  return best;
+}
+
+// Surface width in a thin slab at height h (in the up direction) from the nose tip.
+double width_at(const std::vector<Vec3>& pts, const Vec3& nose, const Vec3& up, const Vec3& left, double h,
+                double slab) {
+  double lo = 1e300, hi = -1e300;
+  for (const Vec3& s : pts) {
+    const Vec3 p = s - nose;
+    if (std::abs(p.dot(up) - h) > slab) continue;
+    lo = std::min(lo, p.dot(left));
+    hi = std::max(hi, p.dot(left));
+  }
+  return hi > lo ? hi - lo : 0;
+}
+
+// > 0 when `up` is the head's up, < 0 when it is upside down: the cranium
+// is wider than the jaw and the neck below it. The usual +Y / +Z up
+// conventions only break near-ties.
+double up_vote(const std::vector<Vec3>& pts, const Vec3& tip, const Vec3& up, const Vec3& left, double rms) {
+  const double above = width_at(pts, tip, up, left, 0.5 * rms, 0.05 * rms);
+  const double below = width_at(pts, tip, up, left, -0.5 * rms, 0.05 * rms);
+  const double shape = (above - below) / rms;
+  const double prior = std::max(up.y(), up.z()) > 0.8 ? 1 : (std::min(up.y(), up.z()) < -0.8 ? -1 : 0);
+  return shape + 0.02 * prior;
+}
+
+// Area-weighted mean normal of the skin triangles within radius of c: the
+// way the face as a whole looks (forehead, cheeks and chin balance), which
+// is steadier than the nose's own axis.
+Vec3 mean_normal(const Mesh& mesh, const std::vector<char>& skin, const Vec3& c, double radius) {
+  Vec3 sum = Vec3::Zero();
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    if (!skin[mesh.triangles(t, 0)]) continue;
+    const Vec3 a = mesh.vertices.row(mesh.triangles(t, 0)), b = mesh.vertices.row(mesh.triangles(t, 1)),
+               d = mesh.vertices.row(mesh.triangles(t, 2));
+    if (((a + b + d) / 3 - c).norm() < radius) sum += (b - a).cross(d - a);
+  }
+  return sum;
+}
+
+void measure(HeadFrame& f, const Mesh& mesh, const std::vector<int>& pts) {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (int v : pts) {
+    const Vec3 l = f.local(row(mesh, v));
+    lo = lo.cwiseMin(l);
+    hi = hi.cwiseMax(l);
+  }
+  f.height = hi.y() - lo.y();
+  f.depth = hi.z() - lo.z();
+  // The width at the nose's height, so shoulders or a bust do not count.
+  const double slab = 0.1 * (hi.x() - lo.x());
+  double left = -1e300, right = 1e300;
+  for (int v : pts) {
+    const Vec3 l = f.local(row(mesh, v));
+    if (std::abs(l.y()) > slab) continue;
+    left = std::max(left, l.x());
+    right = std::min(right, l.x());
+  }
+  f.width = left - right;
+}
+
+// The most forward skin vertex within `radius` of `near` (all skin when radius <= 0).
+int most_forward(const Mesh& mesh, const std::vector<int>& pts, const Vec3& front, const Vec3& near, double radius) {
+  int best = -1;
+  double top = -1e300;
+  for (int v : pts) {
+    const Vec3 p = row(mesh, v);
+    if (radius > 0 && (p - near).norm() > radius) continue;
+    if (front.dot(p) > top) { top = front.dot(p); best = v; }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<char> largest_part_mask(const Mesh& mesh, const Topology& topo) {
+  const std::vector<double> area = part_areas(mesh, topo);
+  const int skin = static_cast<int>(std::max_element(area.begin(), area.end()) - area.begin());
+  std::vector<char> mask(static_cast<size_t>(topo.vertex_count()));
+  for (int v = 0; v < topo.vertex_count(); ++v) mask[v] = topo.part[v] == skin;
+  return mask;
+}
+
+HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                       const FrameOptions& options) {
+  const std::vector<int> all = skin_vertices(topo, skin);
+  if (all.size() < 50)
+    throw InputError("the mesh is too small to be a head (" + std::to_string(all.size()) +
+                     " vertices on its largest part)");
+  // Even samples: the mirror plane must not lean towards the denser half,
+  // nor the nose search miss a coarse mask's nose.
+  const std::vector<Vec3> pts = sample_surface(mesh, skin, 20000);
+  const MirrorPlane plane = find_mirror_plane(pts);
+  double rms = 0;
+  for (const Vec3& p : pts) rms += (p - plane.point).squaredNorm();
+  rms = std::sqrt(rms / double(pts.size()));
+
+  HeadFrame f;
+  f.symmetry_error = plane.error;
+  if (options.up_hint) {
+    f.up = options.up_hint->normalized();
+    f.up_from = "hint";
+  }
+  if (options.front_hint) {
+    f.front = options.front_hint->normalized();
+    f.front_from = "hint";
+  } else {
+    // Directions in the mirror plane (or perpendicular to the given up).
+    const Vec3 axis = options.up_hint ? f.up : plane.normal;
+    const Vec3 a = axis.unitOrthogonal(), b = axis.cross(a);
+    Protrusion best;
+    for (int k = 0; k < 72; ++k) {
+      const double t = 2 * M_PI * k / 72;
+      const Vec3 d = std::cos(t) * a + std::sin(t) * b;
+      const Protrusion p = protrusion(pts, d, plane, rms);
+      if (p.score > best.score) { best = p; f.front = d; }
+    }
+    if (best.score <= 0) throw InputError("no nose found: the mesh does not look like a face");
+    const Vec3 axis_n = options.up_hint ? f.up : plane.normal;
+    Vec3 look = mean_normal(mesh, skin, best.tip, 0.5 * rms);
+    look -= look.dot(axis_n) * axis_n;
+    if (look.norm() > 0 && look.normalized().dot(f.front) > 0.5) f.front = look.normalized();
+    f.front_from = "detected";
+  }
+  if (!options.up_hint) {
+    Vec3 up = plane.normal.cross(f.front).normalized();
+    const Vec3 tip = row(mesh, most_forward(mesh, all, f.front, Vec3::Zero(), 0));
+    if (up_vote(pts, tip, up, f.front.cross(up), rms) < 0) up = -up;
+    f.up = up;
+    f.up_from = "detected";
+  }
+  // Orthonormalise, keeping up (given, or the better-determined axis).
+  f.front = (f.front - f.front.dot(f.up) * f.up).normalized();
+  f.left = f.up.cross(f.front);
+  f.nose_vertex = most_forward(mesh, all, f.front, Vec3::Zero(), 0);
+  f.nose = row(mesh, f.nose_vertex);
+  measure(f, mesh, all);
+  return f;
+}
+
+HeadFrame pitch_frame(const HeadFrame& frame, double pitch, const Mesh& mesh, const std::vector<char>& skin) {
+  HeadFrame f = frame;
+  const Eigen::AngleAxisd turn(-pitch, frame.left);
+  f.up = turn * frame.up;
+  f.front = turn * frame.front;
+  std::vector<int> pts;
+  for (int v = 0; v < static_cast<int>(skin.size()); ++v)
+    if (skin[v]) pts.push_back(v);
+  f.nose_vertex = most_forward(mesh, pts, f.front, frame.nose, 0.15 * frame.width);
+  f.nose = row(mesh, f.nose_vertex);
+  measure(f, mesh, pts);
+  return f;
+}
+
+}  // namespace facerig

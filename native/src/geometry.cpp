@@ -1,0 +1,127 @@
+#include "facerig/geometry.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace facerig {
+namespace {
+
+// cot of the angle between u and v, safe for degenerate corners.
+double cotangent(const Vec3& u, const Vec3& v) {
+  const double s = u.cross(v).norm();
+  return s > 1e-300 ? u.dot(v) / s : 0.0;
+}
+
+double corner_angle(const Vec3& u, const Vec3& v) { return std::atan2(u.cross(v).norm(), u.dot(v)); }
+
+}  // namespace
+
+SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
+  const Eigen::Index n = mesh.vertices.rows();
+  SurfaceFields out;
+  out.normals = Points::Zero(n, 3);
+  out.area = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd angle_sum = Eigen::VectorXd::Zero(n);
+  Points laplace = Points::Zero(n, 3);  // sum of cot weights * (x_i - x_j)
+
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i f = welded_triangle(mesh, topo, t);
+    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;
+    const Vec3 p[3] = {mesh.vertices.row(f[0]), mesh.vertices.row(f[1]), mesh.vertices.row(f[2])};
+    const Vec3 cross = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double area = 0.5 * cross.norm();
+    if (area <= 0) continue;
+    double angle[3], cot[3];
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 u = p[(c + 1) % 3] - p[c], v = p[(c + 2) % 3] - p[c];
+      angle[c] = corner_angle(u, v);
+      cot[c] = cotangent(u, v);
+    }
+    const bool obtuse = angle[0] > M_PI / 2 || angle[1] > M_PI / 2 || angle[2] > M_PI / 2;
+    for (int c = 0; c < 3; ++c) {
+      const int i = f[c], j = f[(c + 1) % 3];
+      out.normals.row(i) += cross.transpose();  // |cross| = 2 area: area weighting
+      angle_sum[i] += angle[c];
+      // Edge (i, j) is opposite corner k: its cot weight goes to both ends.
+      const Vec3 e = p[c] - p[(c + 1) % 3];
+      const double w = cot[(c + 2) % 3];
+      laplace.row(i) += w * e.transpose();
+      laplace.row(j) -= w * e.transpose();
+      if (!obtuse) {
+        // Voronoi part of the triangle around corner c (Meyer eq. 7).
+        const double eij = (p[(c + 1) % 3] - p[c]).squaredNorm(), eik = (p[(c + 2) % 3] - p[c]).squaredNorm();
+        out.area[i] += (eij * cot[(c + 2) % 3] + eik * cot[(c + 1) % 3]) / 8.0;
+      } else {
+        out.area[i] += angle[c] > M_PI / 2 ? area / 2 : area / 4;
+      }
+    }
+  }
+
+  out.angle_deficit = Eigen::VectorXd::Zero(n);
+  out.gaussian = Eigen::VectorXd::Zero(n);
+  out.mean = Eigen::VectorXd::Zero(n);
+  out.normal_rate = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (topo.representative[v] != v || topo.face_offsets[v] == topo.face_offsets[v + 1]) continue;
+    const double len = out.normals.row(v).norm();
+    if (len > 0) out.normals.row(v) /= len;
+    // On an open boundary the flat total is pi, not 2 pi (Meyer sec. 3.3 uses
+    // the geodesic-curvature form); without it the rim would look like a cone.
+    out.angle_deficit[v] = (topo.boundary[v] ? M_PI : 2 * M_PI) - angle_sum[v];
+    if (out.area[v] > 0) {
+      out.gaussian[v] = out.angle_deficit[v] / out.area[v];
+      const Vec3 hn = laplace.row(v).transpose() / (2.0 * out.area[v]);  // = 2 H n
+      out.mean[v] = topo.boundary[v] ? 0.0 : 0.5 * hn.dot(out.normals.row(v).transpose());
+    }
+  }
+  for (Eigen::Index v = 0; v < n; ++v) {
+    if (topo.representative[v] != v) continue;
+    double rate = 0;
+    topo.for_each_neighbour(static_cast<int>(v), [&](int j) {
+      const double d = (mesh.vertices.row(v) - mesh.vertices.row(j)).norm();
+      if (d > 0) rate = std::max(rate, (out.normals.row(v) - out.normals.row(j)).norm() / d);
+    });
+    out.normal_rate[v] = rate;
+  }
+  for (Eigen::Index v = 0; v < n; ++v) {
+    const int r = topo.representative[v];
+    if (r == v) continue;
+    out.normals.row(v) = out.normals.row(r);
+    out.area[v] = out.area[r];
+    out.angle_deficit[v] = out.angle_deficit[r];
+    out.gaussian[v] = out.gaussian[r];
+    out.mean[v] = out.mean[r];
+    out.normal_rate[v] = out.normal_rate[r];
+  }
+  return out;
+}
+
+Eigen::VectorXi gaussian_sign(const SurfaceFields& fields, double flat_angle) {
+  Eigen::VectorXi s(fields.angle_deficit.size());
+  for (Eigen::Index i = 0; i < s.size(); ++i) {
+    const double d = fields.angle_deficit[i];
+    s[i] = std::abs(d) < flat_angle ? 0 : (d > 0 ? 1 : -1);
+  }
+  return s;
+}
+
+Eigen::VectorXd equalize_histogram(const Eigen::VectorXd& values) {
+  const Eigen::Index n = values.size();
+  std::vector<Eigen::Index> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return values[a] < values[b]; });
+  Eigen::VectorXd out(n);
+  // Ties share the mean rank, so a flat region maps to one value.
+  for (Eigen::Index i = 0; i < n;) {
+    Eigen::Index j = i;
+    while (j < n && values[order[j]] == values[order[i]]) ++j;
+    const double q = n > 1 ? 0.5 * (i + j - 1) / double(n - 1) : 0.5;
+    for (Eigen::Index k = i; k < j; ++k) out[order[k]] = q;
+    i = j;
+  }
+  return out;
+}
+
+}  // namespace facerig

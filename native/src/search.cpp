@@ -1,0 +1,152 @@
+#include "facerig/search.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+
+namespace facerig {
+
+int place_seed(const SearchContext& ctx, double x, double y, const std::vector<char>& allowed) {
+  int best = -1;
+  double best_score = 1e300;
+  const double depth_weight = 0.1;  // a small pull forwards: the face, not a socket behind it
+  for (int v = 0; v < static_cast<int>(allowed.size()); ++v) {
+    if (!allowed[v]) continue;
+    const Vec3 l = ctx.local(v);
+    const double d = std::hypot(l.x() - x, l.y() - y) - depth_weight * l.z();
+    if (d < best_score) { best_score = d; best = v; }
+  }
+  return best;
+}
+
+GrownRegion search_region(const SearchContext& ctx, int seed, double radius, const std::vector<char>& allowed) {
+  return grow_region(ctx.mesh, ctx.analysis.topology, seed, radius * ctx.unit(), &allowed);
+}
+
+std::vector<int> geometric_candidates(const SearchContext& ctx, const GrownRegion& region, double q,
+                                      const std::vector<char>& seen) {
+  // The share is of surface area, not of vertices: a mesh that is dense
+  // along the eyelids and coarse on the cheeks must not get a different
+  // answer than an even one.
+  const auto& rate = ctx.analysis.fields.normal_rate;
+  const auto& area = ctx.analysis.fields.area;
+  std::vector<int> seen_vertices;
+  double total = 0;
+  for (int v : region.vertices)
+    if (seen[v]) {
+      seen_vertices.push_back(v);
+      total += area[v];
+    }
+  std::sort(seen_vertices.begin(), seen_vertices.end(), [&](int a, int b) { return rate[a] > rate[b]; });
+  std::vector<int> out;
+  double covered = 0;
+  for (int v : seen_vertices) {
+    if (covered >= (1.0 - q) * total) break;
+    out.push_back(v);
+    covered += area[v];
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegion& region,
+                                       const std::vector<int>& candidates) {
+  std::vector<double> edges;
+  const auto& topo = ctx.analysis.topology;
+  for (int v : region.vertices)
+    topo.for_each_neighbour(v, [&](int j) { edges.push_back((ctx.mesh.vertices.row(v) - ctx.mesh.vertices.row(j)).norm()); });
+  const double merge = std::max(ctx.options.merge_distance * ctx.unit(), 1.5 * quantile(edges, 0.5));
+  return cluster_candidates(ctx.mesh.vertices, candidates, merge);
+}
+
+namespace {
+
+struct Span {
+  double lo = 1e300, hi = -1e300;
+};
+
+Span span_of(const SearchContext& ctx, const std::vector<int>& members) {
+  Span s;
+  for (int v : members) {
+    s.lo = std::min(s.lo, ctx.local(v).x());
+    s.hi = std::max(s.hi, ctx.local(v).x());
+  }
+  return s;
+}
+
+// Least-squares line y = a + b x through the members (frame-local).
+Eigen::Vector2d fit_line(const SearchContext& ctx, const std::vector<int>& members) {
+  Eigen::MatrixXd A(members.size(), 2);
+  Eigen::VectorXd y(members.size());
+  for (size_t i = 0; i < members.size(); ++i) {
+    const Vec3 l = ctx.local(members[i]);
+    A.row(i) << 1.0, l.x();
+    y[i] = l.y();
+  }
+  if (members.size() < 3) return {y.mean(), 0.0};
+  return A.colPivHouseholderQr().solve(y);
+}
+
+}  // namespace
+
+std::vector<int> widest_slit(const SearchContext& ctx, const std::vector<Cluster>& clusters) {
+  if (clusters.empty()) return {};
+  size_t best = 0;
+  double best_width = -1;
+  for (size_t i = 0; i < clusters.size(); ++i) {
+    const Span s = span_of(ctx, clusters[i].members);
+    if (s.hi - s.lo > best_width) { best_width = s.hi - s.lo; best = i; }
+  }
+  std::vector<int> slit = clusters[best].members;
+  std::vector<char> used(clusters.size(), 0);
+  used[best] = 1;
+  const double band = ctx.options.slit_band * ctx.unit(), gap = ctx.options.slit_gap * ctx.unit();
+  for (bool grew = true; grew;) {
+    grew = false;
+    const Eigen::Vector2d line = fit_line(ctx, slit);
+    const Span s = span_of(ctx, slit);
+    for (size_t i = 0; i < clusters.size(); ++i) {
+      if (used[i]) continue;
+      const Span c = span_of(ctx, clusters[i].members);
+      if (c.lo > s.hi + gap || c.hi < s.lo - gap) continue;
+      bool on_line = true;
+      for (int v : clusters[i].members) {
+        const Vec3 l = ctx.local(v);
+        on_line &= std::abs(l.y() - (line[0] + line[1] * l.x())) < band;
+      }
+      if (!on_line) continue;
+      slit.insert(slit.end(), clusters[i].members.begin(), clusters[i].members.end());
+      used[i] = 1;
+      grew = true;
+    }
+  }
+  return slit;
+}
+
+void trace(const SearchContext& ctx, const std::string& feature, const GrownRegion& region,
+           const std::vector<int>& candidates, const std::vector<int>& chosen) {
+  if (ctx.traces) ctx.traces->push_back({feature, region.vertices, candidates, chosen});
+}
+
+LandmarkPoint point_at(const Mesh& mesh, int v, double confidence) {
+  LandmarkPoint p;
+  p.found = true;
+  p.vertex = v;
+  p.position = mesh.vertices.row(v).transpose();
+  p.confidence = std::clamp(confidence, 0.0, 1.0);
+  return p;
+}
+
+LandmarkPoint missing(const std::string& reason) {
+  LandmarkPoint p;
+  p.reason = reason;
+  return p;
+}
+
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) return 0;
+  const size_t k = std::min(values.size() - 1, static_cast<size_t>(q * double(values.size())));
+  std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+  return values[k];
+}
+
+}  // namespace facerig

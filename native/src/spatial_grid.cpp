@@ -1,0 +1,72 @@
+#include "facerig/spatial_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace facerig {
+
+SpatialGrid::SpatialGrid(std::vector<Vec3> points, double cell) : points_(std::move(points)) {
+  if (points_.empty()) return;
+  Vec3 lo = points_.front(), hi = lo;
+  for (const Vec3& p : points_) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vec3 extent = hi - lo;
+  const double min_cell = std::cbrt(extent.x() * extent.y() * extent.z() / 4e6);
+  cell_ = std::max({cell, min_cell, 1e-12 * (1.0 + extent.norm())});
+  origin_ = lo;
+  for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, static_cast<int>(extent[k] / cell_) + 1);
+  const size_t cells = static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2];
+  start_.assign(cells + 1, 0);
+  std::vector<int> slot(points_.size());
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const auto c = cell_of(points_[i]);
+    slot[i] = (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
+    ++start_[static_cast<size_t>(slot[i]) + 1];
+  }
+  for (size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  order_.resize(points_.size());
+  std::vector<int> fill(start_.begin(), start_.end() - 1);
+  for (size_t i = 0; i < points_.size(); ++i) order_[fill[slot[i]]++] = static_cast<int>(i);
+}
+
+std::array<int, 3> SpatialGrid::cell_of(const Vec3& p) const {
+  std::array<int, 3> c{};
+  for (int k = 0; k < 3; ++k) {
+    const double x = std::floor((p[k] - origin_[k]) / cell_);
+    c[k] = static_cast<int>(std::clamp(x, 0.0, double(dims_[k] - 1)));
+  }
+  return c;
+}
+
+template <class F>
+void SpatialGrid::visit(const std::array<int, 3>& lo, const std::array<int, 3>& hi, F&& f) const {
+  for (int z = lo[2]; z <= hi[2]; ++z)
+    for (int y = lo[1]; y <= hi[1]; ++y)
+      for (int x = lo[0]; x <= hi[0]; ++x) {
+        const size_t c = (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x;
+        for (int k = start_[c]; k < start_[c + 1]; ++k) f(order_[k]);
+      }
+}
+
+int SpatialGrid::nearest(const Vec3& q, double max_distance) const {
+  int best = -1;
+  if (points_.empty()) return best;
+  double best_d2 = max_distance * max_distance;
+  visit(cell_of(q - Vec3::Constant(max_distance)), cell_of(q + Vec3::Constant(max_distance)), [&](int i) {
+    const double d2 = (points_[static_cast<size_t>(i)] - q).squaredNorm();
+    if (d2 <= best_d2) { best_d2 = d2; best = i; }
+  });
+  return best;
+}
+
+void SpatialGrid::within(const Vec3& q, double radius, std::vector<int>& out) const {
+  out.clear();
+  if (points_.empty()) return;
+  visit(cell_of(q - Vec3::Constant(radius)), cell_of(q + Vec3::Constant(radius)), [&](int i) {
+    if ((points_[static_cast<size_t>(i)] - q).squaredNorm() <= radius * radius) out.push_back(i);
+  });
+}
+
+}  // namespace facerig

@@ -1,0 +1,129 @@
+#include "facerig/symmetry.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "facerig/spatial_grid.hpp"
+
+namespace facerig {
+namespace {
+
+Vec3 reflect(const Vec3& p, const MirrorPlane& m) { return p - 2.0 * (p - m.point).dot(m.normal) * m.normal; }
+
+// Mean distance from each mirrored sample to its nearest sample, capped so a
+// missing part (an open neck, one ear hidden in hair) cannot dominate.
+double mirror_error(const std::vector<Vec3>& pts, const SpatialGrid& grid, const MirrorPlane& m, double cap,
+                    size_t stride) {
+  double sum = 0;
+  size_t count = 0;
+  for (size_t i = 0; i < pts.size(); i += stride, ++count) {
+    const Vec3 q = reflect(pts[i], m);
+    const int j = grid.nearest(q, cap);
+    sum += j < 0 ? cap : (grid.point(j) - q).norm();
+  }
+  return count ? sum / double(count) : cap;
+}
+
+// Fibonacci points on the half sphere z >= 0 (a normal and its negation are the same plane).
+std::vector<Vec3> hemisphere(int n) {
+  std::vector<Vec3> dirs;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - (i + 0.5) / n;
+    const double r = std::sqrt(1.0 - z * z);
+    dirs.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
+  }
+  return dirs;
+}
+
+MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, MirrorPlane m, double cap,
+                   size_t stride) {
+  std::vector<double> dist;
+  for (int iter = 0; iter < 12; ++iter) {
+    std::vector<std::pair<Vec3, Vec3>> pairs;
+    dist.clear();
+    for (size_t i = 0; i < pts.size(); i += stride) {
+      const Vec3& p = pts[i];
+      const int j = grid.nearest(reflect(p, m), cap);
+      if (j < 0) continue;
+      pairs.emplace_back(p, grid.point(j));
+      dist.push_back((grid.point(j) - reflect(p, m)).norm());
+    }
+    if (pairs.size() < 8) break;
+    std::vector<double> sorted = dist;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double keep = 2.5 * sorted[sorted.size() / 2] + 1e-12;
+    // p and its partner q are mirror images: q - p lies along the normal and
+    // their midpoint on the plane.
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    Vec3 mid = Vec3::Zero();
+    int used = 0;
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      if (dist[k] > keep) continue;
+      const Vec3 d = pairs[k].second - pairs[k].first;
+      scatter += d * d.transpose();
+      mid += 0.5 * (pairs[k].first + pairs[k].second);
+      ++used;
+    }
+    if (used < 8) break;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+    Vec3 n = eig.eigenvectors().col(2);
+    if (n.dot(m.normal) < 0) n = -n;
+    const bool settled = n.dot(m.normal) > 1 - 1e-10;
+    m.normal = n;
+    m.point = mid / used;
+    if (settled) break;
+  }
+  return m;
+}
+
+}  // namespace
+
+MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
+  MirrorPlane best;
+  if (pts.size() < 4) return best;
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : pts) centre += p;
+  centre /= double(pts.size());
+  double rms = 0;
+  for (const Vec3& p : pts) rms += (p - centre).squaredNorm();
+  rms = std::sqrt(rms / double(pts.size()));
+  if (rms <= 0) return best;
+
+  // Each grid answers nearest-point queries within about one cell. A sparse
+  // copy of the points scores and first refines the candidate planes; all of
+  // them finish the refinement.
+  std::vector<Vec3> sparse;
+  for (size_t i = 0; i < pts.size(); i += std::max<size_t>(1, pts.size() / 4000)) sparse.push_back(pts[i]);
+  const double coarse_cap = 0.1 * rms, fine_cap = 0.025 * rms;
+  const SpatialGrid coarse(sparse, coarse_cap), fine(pts, fine_cap);
+  const size_t score_stride = std::max<size_t>(1, sparse.size() / 400);
+  const size_t refine_stride = std::max<size_t>(1, sparse.size() / 1000);
+  const size_t fine_stride = std::max<size_t>(1, pts.size() / 3000);
+
+  // Coarse: a sphere of directions plus the principal axes.
+  std::vector<Vec3> dirs = hemisphere(200);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec3& p : sparse) cov += (p - centre) * (p - centre).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  for (int k = 0; k < 3; ++k) dirs.push_back(eig.eigenvectors().col(k));
+  std::vector<std::pair<double, Vec3>> scored;
+  for (const Vec3& d : dirs) {
+    const MirrorPlane m{centre, d.normalized(), 0};
+    scored.emplace_back(mirror_error(sparse, coarse, m, coarse_cap, score_stride), m.normal);
+  }
+  std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+
+  double best_error = 1e300;
+  for (size_t k = 0; k < std::min<size_t>(4, scored.size()); ++k) {
+    const MirrorPlane m = refine(sparse, coarse, {centre, scored[k].second, 0}, coarse_cap, refine_stride);
+    const double e = mirror_error(sparse, coarse, m, coarse_cap, refine_stride);
+    if (e < best_error) { best_error = e; best = m; }
+  }
+  best = refine(pts, fine, best, fine_cap, fine_stride);
+  best.error = mirror_error(pts, fine, best, fine_cap, fine_stride) / rms;
+  return best;
+}
+
+}  // namespace facerig

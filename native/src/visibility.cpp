@@ -1,0 +1,62 @@
+#include "facerig/visibility.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace facerig {
+
+std::vector<char> visible_along(const Mesh& mesh, const Vec3& view, const Vec3& up, double pixel,
+                                double tolerance, const std::vector<char>* occluders) {
+  const Vec3 d = view.normalized();
+  const Vec3 a = up.cross(d).normalized(), b = d.cross(a);
+  const Eigen::Index n = mesh.vertices.rows();
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> screen(n, 3);  // (column, row, depth)
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Vec3 p = mesh.vertices.row(i).transpose();
+    screen.row(i) << p.dot(a) / pixel, p.dot(b) / pixel, p.dot(d);
+  }
+  const double x0 = std::floor(screen.col(0).minCoeff()), y0 = std::floor(screen.col(1).minCoeff());
+  const int w = static_cast<int>(screen.col(0).maxCoeff() - x0) + 2, h = static_cast<int>(screen.col(1).maxCoeff() - y0) + 2;
+  std::vector<float> depth(static_cast<size_t>(w) * h, -std::numeric_limits<float>::infinity());
+  auto cell = [&](int x, int y) -> float& { return depth[static_cast<size_t>(y) * w + x]; };
+
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    if (occluders && !(*occluders)[mesh.triangles(t, 0)]) continue;
+    Eigen::Vector3d px, py, pz;
+    for (int c = 0; c < 3; ++c) {
+      const auto v = mesh.triangles(t, c);
+      px[c] = screen(v, 0) - x0;
+      py[c] = screen(v, 1) - y0;
+      pz[c] = screen(v, 2);
+    }
+    // Corners stamp their own cell so slivers thinner than a cell still occlude.
+    for (int c = 0; c < 3; ++c) {
+      float& z = cell(static_cast<int>(px[c]), static_cast<int>(py[c]));
+      z = std::max(z, static_cast<float>(pz[c]));
+    }
+    const double area = (px[1] - px[0]) * (py[2] - py[0]) - (px[2] - px[0]) * (py[1] - py[0]);
+    if (std::abs(area) < 1e-12) continue;
+    const int xa = static_cast<int>(std::floor(px.minCoeff())), xb = static_cast<int>(std::ceil(px.maxCoeff()));
+    const int ya = static_cast<int>(std::floor(py.minCoeff())), yb = static_cast<int>(std::ceil(py.maxCoeff()));
+    for (int y = std::max(ya, 0); y <= std::min(yb, h - 1); ++y)
+      for (int x = std::max(xa, 0); x <= std::min(xb, w - 1); ++x) {
+        const double sx = x + 0.5, sy = y + 0.5;
+        const double l1 = ((px[2] - sx) * (py[0] - sy) - (px[0] - sx) * (py[2] - sy)) / area;
+        const double l2 = ((px[0] - sx) * (py[1] - sy) - (px[1] - sx) * (py[0] - sy)) / area;
+        const double l0 = 1 - l1 - l2;
+        if (l0 < 0 || l1 < 0 || l2 < 0) continue;
+        float& z = cell(x, y);
+        z = std::max(z, static_cast<float>(l0 * pz[0] + l1 * pz[1] + l2 * pz[2]));
+      }
+  }
+
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const int x = static_cast<int>(screen(i, 0) - x0), y = static_cast<int>(screen(i, 1) - y0);
+    seen[i] = screen(i, 2) >= cell(x, y) - tolerance;
+  }
+  return seen;
+}
+
+}  // namespace facerig

@@ -1,0 +1,98 @@
+// SpatialGrid queries against brute force.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "facerig/spatial_grid.hpp"
+
+namespace facerig {
+namespace {
+
+std::vector<Vec3> random_points(int n, unsigned seed, const Vec3& extent) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> p;
+  for (int i = 0; i < n; ++i) p.emplace_back(extent.x() * u(rng), extent.y() * u(rng), extent.z() * u(rng));
+  return p;
+}
+
+int brute_nearest(const std::vector<Vec3>& p, const Vec3& q, double max_distance) {
+  int best = -1;
+  double d = max_distance;
+  for (size_t i = 0; i < p.size(); ++i)
+    if ((p[i] - q).norm() <= d) { d = (p[i] - q).norm(); best = static_cast<int>(i); }
+  return best;
+}
+
+std::vector<int> brute_within(const std::vector<Vec3>& p, const Vec3& q, double r) {
+  std::vector<int> out;
+  for (size_t i = 0; i < p.size(); ++i)
+    if ((p[i] - q).squaredNorm() <= r * r) out.push_back(static_cast<int>(i));
+  return out;
+}
+
+struct GridCase {
+  double cell, radius;
+};
+
+class SpatialGridVsBruteForce : public ::testing::TestWithParam<GridCase> {};
+
+TEST_P(SpatialGridVsBruteForce, NearestAndWithin) {
+  const GridCase c = GetParam();
+  const Vec3 extent(2.0, 1.0, 0.5);
+  const std::vector<Vec3> pts = random_points(3000, 5, extent);
+  const SpatialGrid grid(pts, c.cell);
+  ASSERT_EQ(grid.size(), pts.size());
+  // Queries inside and around the box (outside it the cells are clamped).
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-0.3, 1.3);
+  std::vector<int> got;
+  for (int k = 0; k < 400; ++k) {
+    const Vec3 q(extent.x() * u(rng), extent.y() * u(rng), extent.z() * u(rng));
+    const int expected = brute_nearest(pts, q, c.radius);
+    const int n = grid.nearest(q, c.radius);
+    if (expected < 0) {
+      EXPECT_EQ(n, -1) << "query " << k;
+    } else {
+      ASSERT_GE(n, 0) << "query " << k;
+      // Same distance (ties between equidistant points are vanishingly rare here).
+      EXPECT_DOUBLE_EQ((grid.point(n) - q).norm(), (pts[expected] - q).norm()) << "query " << k;
+    }
+    grid.within(q, c.radius, got);
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, brute_within(pts, q, c.radius)) << "query " << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CellSizes, SpatialGridVsBruteForce,
+                         ::testing::Values(GridCase{0.05, 0.05},   // cell = query scale
+                                           GridCase{0.01, 0.08},   // query spans many cells
+                                           GridCase{0.5, 0.03},    // coarse cells
+                                           GridCase{1e-9, 0.05},   // enlarged to the 4M-cell cap
+                                           GridCase{0.05, 10.0})); // radius covers everything
+
+TEST(SpatialGrid, EmptyAndDegenerateSets) {
+  const SpatialGrid empty({}, 0.1);
+  EXPECT_EQ(empty.nearest(Vec3::Zero(), 1.0), -1);
+  std::vector<int> out{7};
+  empty.within(Vec3::Zero(), 1.0, out);
+  EXPECT_TRUE(out.empty());
+  // All points at one position (zero extent).
+  const SpatialGrid same(std::vector<Vec3>(5, Vec3(1, 1, 1)), 0.1);
+  EXPECT_GE(same.nearest(Vec3(1, 1, 1.05), 0.1), 0);
+  EXPECT_EQ(same.nearest(Vec3(1, 1, 1.5), 0.1), -1);
+  same.within(Vec3(1, 1, 1), 0.01, out);
+  EXPECT_EQ(out.size(), 5u);
+  // A flat set (zero extent along z), as a planar mesh gives.
+  std::vector<Vec3> flat = random_points(500, 2, Vec3(1, 1, 0));
+  const SpatialGrid g(flat, 0.05);
+  for (const Vec3& q : {Vec3(0.5, 0.5, 0.0), Vec3(0.1, 0.9, 0.02)}) {
+    const int n = g.nearest(q, 0.2);
+    ASSERT_GE(n, 0);
+    EXPECT_DOUBLE_EQ((g.point(n) - q).norm(), (flat[brute_nearest(flat, q, 0.2)] - q).norm());
+  }
+}
+
+}  // namespace
+}  // namespace facerig

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The demo: builds (installing what is missing), generates the sample head,
+# detects its landmarks with the CLI, scores them against the sample's
+# reference and renders a picture of both.
+#
+#   ./scripts/demo.sh            outputs in out/demo/
+#
+# Environment: FACERIG_BUILD_DIR (default: build), BLENDER (default: blender).
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+BUILD_DIR="${FACERIG_BUILD_DIR:-build}"
+[[ "$BUILD_DIR" == /* ]] || BUILD_DIR="$ROOT/$BUILD_DIR"
+export FACERIG_BUILD_DIR="$BUILD_DIR"
+BLENDER="${BLENDER:-blender}"
+SYSTEM_PYTHON=/usr/bin/python3
+OUT=out/demo
+
+./scripts/build.sh
+
+if [[ ! -f scripts/make_sample_head.py ]]; then
+  echo "demo: scripts/make_sample_head.py does not exist yet: nothing to run the demo on" >&2
+  exit 1
+fi
+
+mkdir -p "$OUT"
+echo
+echo "demo: generating the sample head into $OUT/"
+"$SYSTEM_PYTHON" scripts/make_sample_head.py "$OUT"
+
+echo
+echo "demo: detecting landmarks"
+"$BUILD_DIR/bin/facerig" detect "$OUT/sample_head.obj" -o "$OUT/landmarks.json"
+echo "demo: $OUT/landmarks.json written"
+
+echo
+echo "demo: detected vs the sample's reference landmarks"
+"$SYSTEM_PYTHON" scripts/eval_landmarks.py "$OUT/landmarks.json" "$OUT/sample_head.landmarks.json" \
+  --mesh "$OUT/sample_head.obj"
+
+echo
+echo "demo: rendering $OUT/landmarks.png (Blender, Cycles; takes a while)"
+"$BLENDER" -b --factory-startup --python-exit-code 1 --python scripts/render_landmarks.py -- \
+  "$OUT/sample_head.obj" "$OUT/landmarks.json" "$OUT/landmarks.png" \
+  --ref "$OUT/sample_head.landmarks.json" </dev/null >"$OUT/render.log" 2>&1 || {
+    tail -n 30 "$OUT/render.log" >&2
+    echo "demo: rendering failed (full log: $OUT/render.log)" >&2
+    exit 1
+  }
+
+echo
+echo "demo: outputs in $ROOT/$OUT/"
+echo "  sample_head.obj, .mtl, sample_head_color.png   the generated head"
+echo "  sample_head.landmarks.json                    its reference landmarks"
+echo "  landmarks.json                                the detected landmarks"
+echo "  landmarks.png                                 the render: detected (spheres), reference (white cubes)"
