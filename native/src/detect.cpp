@@ -95,8 +95,10 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options) {
   d.timings_ms.emplace_back("search", clock.lap());
   const bool hinted = options.frame.up_hint && options.frame.front_hint;
   const double lean = face_lean(d.landmarks, d.analysis.frame);
-  if (options.refine_pitch && !hinted && std::isfinite(lean)) {
-    const double pitch = lean - options.geometric.face_lean_degrees * M_PI / 180.0;
+  const double pitch = lean - options.geometric.face_lean_degrees * M_PI / 180.0;
+  // A larger correction than the frame can be off by means the first pass
+  // found something else than eyes and mouth: keep the first frame then.
+  if (options.refine_pitch && !hinted && std::abs(pitch) < options.geometric.max_pitch_degrees * M_PI / 180.0) {
     d.analysis.frame = pitch_frame(d.analysis.frame, pitch, mesh, d.analysis.skin);
     d.analysis.front = front_visible_skin(mesh, d.analysis.topology, d.analysis.skin, d.analysis.frame);
     d.traces.clear();

@@ -162,8 +162,16 @@ void find_ears(const SearchContext& ctx, Landmarks& out) {
     const Eigen::Vector2d hinge_at(root_at.x() + o.hinge_forward * ctx.unit(), lo - o.hinge_drop * ctx.unit());
     const double snap = 0.03 * ctx.unit();
     const int r = outermost_near(ctx, region.vertices, root_at, snap, side);
-    // The hinge is on the head, not on the free lobe hanging beside it.
-    const int h_v = outermost_near(ctx, skull, hinge_at, snap, side);
+    // The hinge is on the head, not on the lobe or tragus beside it: of the
+    // vertices there, the one lying closest to the fitted skull.
+    int h_v = -1;
+    double h_best = 1e300;
+    for (size_t i = 0; i < region.vertices.size(); ++i) {
+      const Vec3 l = ctx.local(region.vertices[i]);
+      const double d = std::hypot(l.z() - hinge_at.x(), l.y() - hinge_at.y());
+      const double score = std::abs(h[i]) + (d > snap ? d : 0.0);
+      if (score < h_best) { h_best = score; h_v = region.vertices[i]; }
+    }
     const double confidence = std::min(1.0, (hi - lo) / (0.3 * ctx.unit()));
     out[root] = r < 0 ? missing("the ear's front edge was not found") : point_at(ctx.mesh, r, confidence);
     out[hinge] = h_v < 0 ? missing("the ear lobe's attachment was not found") : point_at(ctx.mesh, h_v, confidence);

@@ -163,6 +163,10 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
 
   HeadFrame f;
   f.symmetry_error = plane.error;
+  // Where the nose was seen; the tip is looked for near it only, so a chin
+  // or lip that is nearly as far forward never wins.
+  Vec3 near_nose = plane.point;
+  double nose_reach = 0;
   if (options.up_hint) {
     f.up = options.up_hint->normalized();
     f.up_from = "hint";
@@ -182,6 +186,8 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
       if (p.score > best.score) { best = p; f.front = d; }
     }
     if (best.score <= 0) throw InputError("no nose found: the mesh does not look like a face");
+    near_nose = best.tip;
+    nose_reach = 0.15 * rms;
     const Vec3 axis_n = options.up_hint ? f.up : plane.normal;
     Vec3 look = mean_normal(mesh, skin, best.tip, 0.5 * rms);
     look -= look.dot(axis_n) * axis_n;
@@ -190,7 +196,7 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
   }
   if (!options.up_hint) {
     Vec3 up = plane.normal.cross(f.front).normalized();
-    const Vec3 tip = row(mesh, most_forward(mesh, all, f.front, Vec3::Zero(), 0));
+    const Vec3 tip = row(mesh, most_forward(mesh, all, f.front, near_nose, nose_reach));
     if (up_vote(pts, tip, up, f.front.cross(up), rms) < 0) up = -up;
     f.up = up;
     f.up_from = "detected";
@@ -198,7 +204,7 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
   // Orthonormalise, keeping up (given, or the better-determined axis).
   f.front = (f.front - f.front.dot(f.up) * f.up).normalized();
   f.left = f.up.cross(f.front);
-  f.nose_vertex = most_forward(mesh, all, f.front, Vec3::Zero(), 0);
+  f.nose_vertex = most_forward(mesh, all, f.front, near_nose, nose_reach);
   f.nose = row(mesh, f.nose_vertex);
   measure(f, mesh, all);
   return f;

@@ -13,6 +13,9 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"nose_wing_seed_x", &O::nose_wing_seed_x},
       {"nose_wing_seed_y", &O::nose_wing_seed_y},
       {"nose_wing_radius", &O::nose_wing_radius},
+      {"nose_wing_low", &O::nose_wing_low},
+      {"nose_wing_high", &O::nose_wing_high},
+      {"nose_wing_rim", &O::nose_wing_rim},
       {"ear_radius", &O::ear_radius},
       {"ear_height", &O::ear_height},
       {"ear_height_share", &O::ear_height_share},
@@ -25,6 +28,7 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"slit_band", &O::slit_band},
       {"slit_gap", &O::slit_gap},
       {"face_lean_degrees", &O::face_lean_degrees},
+      {"max_pitch_degrees", &O::max_pitch_degrees},
   };
   return fields;
 }

@@ -1,6 +1,8 @@
 // Nose tip and wings. The tip is the frame's origin: the most forward skin
 // vertex once the head is levelled. A wing (alare) is the most lateral point
 // of the nostril, where the alar groove folds the nose into the cheek.
+#include <cmath>
+
 #include "facerig/features.hpp"
 
 namespace facerig {
@@ -21,11 +23,27 @@ void find_nose(const SearchContext& ctx, Landmarks& out) {
     }
     const Cluster& c = clusters.front();
     trace(ctx, side > 0 ? "nose_wing_L" : "nose_wing_R", region, cand, c.members);
-    // The alar groove runs from the wing's widest point down to the lip; the
-    // landmark is the widest point.
-    int widest = c.members.front();
-    for (int v : c.members)
-      if (side * ctx.local(v).x() > side * ctx.local(widest).x()) widest = v;
+    // The alar groove arcs around the wing and runs on down and out along the
+    // lip; the landmark is the widest point of the arc, so only the groove
+    // at the wing's height counts.
+    int widest = -1;
+    for (int v : c.members) {
+      const Vec3 l = ctx.local(v);
+      if (l.y() < o.nose_wing_low * ctx.unit() || l.y() > o.nose_wing_high * ctx.unit()) continue;
+      if (widest < 0 || side * l.x() > side * ctx.local(widest).x()) widest = v;
+    }
+    if (widest < 0) widest = member_nearest_centroid(ctx.mesh.vertices, c);
+    // That is the bottom of the groove; the alare is on the wing's rim just
+    // medial to it: the frontmost seen vertex there.
+    const Vec3 g = ctx.local(widest);
+    int alare = widest;
+    for (int v : region.vertices) {
+      const Vec3 l = ctx.local(v);
+      if (!front[v] || side * (l.x() - g.x()) > 0 || std::hypot(l.x() - g.x(), l.y() - g.y()) > o.nose_wing_rim * ctx.unit())
+        continue;
+      if (l.z() > ctx.local(alare).z()) alare = v;
+    }
+    widest = alare;
     out[wing] = point_at(ctx.mesh, widest, double(c.members.size()) / double(cand.size()));
   }
 }

@@ -50,11 +50,13 @@ struct GeometricOptions {
   double eye_seed_x = 0.19, eye_seed_y = 0.20, eye_radius = 0.12;
   double mouth_seed_y = -0.23, mouth_radius = 0.16;
   double nose_wing_seed_x = 0.11, nose_wing_seed_y = -0.03, nose_wing_radius = 0.07;
+  double nose_wing_low = -0.05, nose_wing_high = 0.02;  // heights (from the tip) where the wing is widest
+  double nose_wing_rim = 0.012;  // the wing's rim lies within this of the groove
   double ear_radius = 0.28;      // region around the ear seed; its outer ring is skull
   double ear_height = 0.03;      // what stands this far out of the skull is ear,
   double ear_height_share = 0.0; // and at least this share of the ear's greatest height
   double ear_min_length = 0.12;  // an ear is at least this tall
-  double hinge_forward = 0.06;   // jaw hinge: this far in front of the ear's front edge,
+  double hinge_forward = 0.03;   // jaw hinge: this far in front of the ear's front edge,
   double hinge_drop = 0.03;      // and this far below the ear's lowest point
   // A vertex is a candidate when its normal changes faster than this
   // fraction of the region's vertices (paper: normal difference above a
@@ -67,6 +69,7 @@ struct GeometricOptions {
   // of its ends are joined to it.
   double slit_band = 0.02, slit_gap = 0.05;
   double face_lean_degrees = 12.0;   // the eye line sits this far behind the mouth (pitch normalisation)
+  double max_pitch_degrees = 30.0;   // larger pitch corrections are refused
 };
 
 // Every GeometricOptions field by name, so callers (CLI, Python, the JSON
