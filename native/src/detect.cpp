@@ -41,14 +41,17 @@ double face_lean(const Landmarks& l, const HeadFrame& f) {
 
 std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                                      const HeadFrame& frame) {
-  // A 1/300-width buffer resolves eye corners; the tolerance lets vertices on
+  // A 1/250-width buffer resolves eye corners; the tolerance lets vertices on
   // steep flanks (nose sides) count as seen. The skin and the closed parts
   // (eyeballs, teeth) occlude: they hide the sockets behind them. Open parts
   // (lashes, the thin shells some heads lay over the eyes) would hide the lids.
-  const double pixel = frame.width / 300.0;
+  const double pixel = frame.width / 250.0;
+  // Nothing behind the face can hide it: the back of the head is skipped.
   std::vector<char> occluders = skin;
   const std::vector<char> closed = closed_parts(topo);
-  for (size_t v = 0; v < occluders.size(); ++v) occluders[v] = occluders[v] || closed[topo.part[v]];
+  for (size_t v = 0; v < occluders.size(); ++v)
+    occluders[v] = (occluders[v] || closed[topo.part[v]]) &&
+                   frame.local(mesh.vertices.row(static_cast<Eigen::Index>(v)).transpose()).z() > -0.5 * frame.width;
   std::vector<char> seen = visible_along(mesh, frame.front, frame.up, pixel, 2.0 * pixel, &occluders);
   for (size_t v = 0; v < seen.size(); ++v) seen[v] = seen[v] && skin[v];
   return seen;

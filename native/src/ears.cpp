@@ -96,19 +96,21 @@ double front_edge_at(const std::vector<Eigen::Vector2d>& outline, double y) {
   return best;
 }
 
-// Of the vertices that project (side view) within `snap` of `at`, the one
-// farthest out to the side: the surface a viewer of that side sees there.
-int outermost_near(const SearchContext& ctx, const std::vector<int>& vertices, const Eigen::Vector2d& at, double snap,
-                   int side) {
-  int best = -1, nearest = -1;
-  double nearest_d = 1e300;
-  for (int v : vertices) {
-    const Vec3 l = ctx.local(v);
+// Of the vertices projecting (side view) within `snap` of `at`, the one
+// scoring lowest by `score` (vertex -> value); vertices farther away pay
+// their distance, so a sparse mesh still gives an answer.
+template <class Score>
+int best_near(const SearchContext& ctx, const std::vector<int>& vertices, const Eigen::Vector2d& at, double snap,
+              Score score) {
+  int best = -1;
+  double best_value = 1e300;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    const Vec3 l = ctx.local(vertices[i]);
     const double d = std::hypot(l.z() - at.x(), l.y() - at.y());
-    if (d < nearest_d) { nearest_d = d; nearest = v; }
-    if (d < snap && (best < 0 || side * l.x() > side * ctx.local(best).x())) best = v;
+    const double value = score(i) + (d > snap ? 10 * (d - snap) : 0.0);
+    if (value < best_value) { best_value = value; best = vertices[i]; }
   }
-  return best >= 0 ? best : nearest;
+  return best;
 }
 
 }  // namespace
@@ -161,17 +163,12 @@ void find_ears(const SearchContext& ctx, Landmarks& out) {
     // front of the ear's front edge, where the jaw's ramus rises.
     const Eigen::Vector2d hinge_at(root_at.x() + o.hinge_forward * ctx.unit(), lo - o.hinge_drop * ctx.unit());
     const double snap = 0.03 * ctx.unit();
-    const int r = outermost_near(ctx, region.vertices, root_at, snap, side);
-    // The hinge is on the head, not on the lobe or tragus beside it: of the
-    // vertices there, the one lying closest to the fitted skull.
-    int h_v = -1;
-    double h_best = 1e300;
-    for (size_t i = 0; i < region.vertices.size(); ++i) {
-      const Vec3 l = ctx.local(region.vertices[i]);
-      const double d = std::hypot(l.z() - hinge_at.x(), l.y() - hinge_at.y());
-      const double score = std::abs(h[i]) + (d > snap ? d : 0.0);
-      if (score < h_best) { h_best = score; h_v = region.vertices[i]; }
-    }
+    // The root is the surface a viewer of that side sees there (the
+    // outermost); the hinge lies in the crease where the lobe meets the
+    // cheek (the deepest below the fitted skull).
+    const auto& rv = region.vertices;
+    const int r = best_near(ctx, rv, root_at, snap, [&](size_t i) { return -side * ctx.local(rv[i]).x(); });
+    const int h_v = best_near(ctx, rv, hinge_at, snap, [&](size_t i) { return h[i]; });
     const double confidence = std::min(1.0, (hi - lo) / (0.3 * ctx.unit()));
     out[root] = r < 0 ? missing("the ear's front edge was not found") : point_at(ctx.mesh, r, confidence);
     out[hinge] = h_v < 0 ? missing("the ear lobe's attachment was not found") : point_at(ctx.mesh, h_v, confidence);

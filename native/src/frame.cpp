@@ -155,7 +155,7 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
                      " vertices on its largest part)");
   // Even samples: the mirror plane must not lean towards the denser half,
   // nor the nose search miss a coarse mask's nose.
-  const std::vector<Vec3> pts = sample_surface(mesh, skin, 20000);
+  const std::vector<Vec3> pts = sample_surface(mesh, skin, 12000);
   const MirrorPlane plane = find_mirror_plane(pts);
   double rms = 0;
   for (const Vec3& p : pts) rms += (p - plane.point).squaredNorm();
@@ -178,13 +178,18 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     // Directions in the mirror plane (or perpendicular to the given up).
     const Vec3 axis = options.up_hint ? f.up : plane.normal;
     const Vec3 a = axis.unitOrthogonal(), b = axis.cross(a);
+    // Every 10 degrees, then every 2.5 degrees around the best.
     Protrusion best;
-    for (int k = 0; k < 72; ++k) {
-      const double t = 2 * M_PI * k / 72;
+    double best_t = 0;
+    auto consider = [&](double t) {
       const Vec3 d = std::cos(t) * a + std::sin(t) * b;
       const Protrusion p = protrusion(pts, d, plane, rms);
-      if (p.score > best.score) { best = p; f.front = d; }
-    }
+      if (p.score > best.score) { best = p; best_t = t; f.front = d; }
+    };
+    for (int k = 0; k < 36; ++k) consider(2 * M_PI * k / 36);
+    const double coarse_t = best_t;
+    for (int k = -3; k <= 3; ++k)
+      if (k != 0) consider(coarse_t + k * M_PI / 72);
     if (best.score <= 0) throw InputError("no nose found: the mesh does not look like a face");
     near_nose = best.tip;
     nose_reach = 0.15 * rms;

@@ -40,7 +40,7 @@ std::vector<Vec3> hemisphere(int n) {
 MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, MirrorPlane m, double cap,
                    size_t stride) {
   std::vector<double> dist;
-  for (int iter = 0; iter < 12; ++iter) {
+  for (int iter = 0; iter < 8; ++iter) {
     std::vector<std::pair<Vec3, Vec3>> pairs;
     dist.clear();
     for (size_t i = 0; i < pts.size(); i += stride) {
@@ -70,7 +70,7 @@ MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, Mirror
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
     Vec3 n = eig.eigenvectors().col(2);
     if (n.dot(m.normal) < 0) n = -n;
-    const bool settled = n.dot(m.normal) > 1 - 1e-10;
+    const bool settled = n.dot(m.normal) > 1 - 1e-7;  // within 0.03 degrees
     m.normal = n;
     m.point = mid / used;
     if (settled) break;
@@ -95,15 +95,18 @@ MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
   // copy of the points scores and first refines the candidate planes; all of
   // them finish the refinement.
   std::vector<Vec3> sparse;
-  for (size_t i = 0; i < pts.size(); i += std::max<size_t>(1, pts.size() / 4000)) sparse.push_back(pts[i]);
-  const double coarse_cap = 0.1 * rms, fine_cap = 0.025 * rms;
+  for (size_t i = 0; i < pts.size(); i += std::max<size_t>(1, pts.size() / 2500)) sparse.push_back(pts[i]);
+  const double coarse_cap = 0.1 * rms, fine_cap = 0.04 * rms;
   const SpatialGrid coarse(sparse, coarse_cap), fine(pts, fine_cap);
-  const size_t score_stride = std::max<size_t>(1, sparse.size() / 400);
-  const size_t refine_stride = std::max<size_t>(1, sparse.size() / 1000);
-  const size_t fine_stride = std::max<size_t>(1, pts.size() / 3000);
+  const size_t score_stride = std::max<size_t>(1, sparse.size() / 200);
+  const size_t refine_stride = std::max<size_t>(1, sparse.size() / 600);
+  const size_t fine_stride = std::max<size_t>(1, pts.size() / 2000);
 
-  // Coarse: a sphere of directions plus the principal axes.
-  std::vector<Vec3> dirs = hemisphere(200);
+  // Coarse: a sphere of directions (about 18 degrees apart, which the
+  // refinement closes) plus the principal axes and the file's own axes,
+  // one of which is the answer for most heads.
+  std::vector<Vec3> dirs = hemisphere(100);
+  for (int k = 0; k < 3; ++k) dirs.push_back(Vec3::Unit(k));
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const Vec3& p : sparse) cov += (p - centre) * (p - centre).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
@@ -116,7 +119,7 @@ MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
   std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
 
   double best_error = 1e300;
-  for (size_t k = 0; k < std::min<size_t>(4, scored.size()); ++k) {
+  for (size_t k = 0; k < std::min<size_t>(2, scored.size()); ++k) {
     const MirrorPlane m = refine(sparse, coarse, {centre, scored[k].second, 0}, coarse_cap, refine_stride);
     const double e = mirror_error(sparse, coarse, m, coarse_cap, refine_stride);
     if (e < best_error) { best_error = e; best = m; }

@@ -4,44 +4,26 @@
 #include <array>
 #include <cmath>
 #include <numeric>
-#include <unordered_map>
 
 namespace facerig {
 namespace {
 
-struct CellHash {
-  size_t operator()(const std::array<long long, 3>& c) const {
-    return static_cast<size_t>(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
-  }
-};
-
-// Snap to a grid of cell `tolerance` and merge vertices that share a cell or
-// sit within tolerance in a neighbouring one.
+// Vertices whose positions round to the same point on a grid of cell
+// `tolerance` become one: sorting the rounded positions puts copies side by
+// side. (Two copies straddling a cell border stay apart; at the default
+// tolerance, 1e-7 of the mesh's size, only exact copies are at stake.)
 std::vector<int> weld(const Points& V, double tolerance) {
   const int n = static_cast<int>(V.rows());
   std::vector<int> rep(n);
   std::iota(rep.begin(), rep.end(), 0);
   if (tolerance <= 0) return rep;
-  std::unordered_map<std::array<long long, 3>, std::vector<int>, CellHash> cells;
-  cells.reserve(static_cast<size_t>(n));
-  auto cell_of = [&](int i) {
-    return std::array<long long, 3>{std::llround(V(i, 0) / tolerance), std::llround(V(i, 1) / tolerance),
-                                    std::llround(V(i, 2) / tolerance)};
-  };
-  for (int i = 0; i < n; ++i) {
-    const auto c = cell_of(i);
-    int found = -1;
-    for (long long dx = -1; dx <= 1 && found < 0; ++dx)
-      for (long long dy = -1; dy <= 1 && found < 0; ++dy)
-        for (long long dz = -1; dz <= 1 && found < 0; ++dz) {
-          auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == cells.end()) continue;
-          for (int j : it->second)
-            if ((V.row(i) - V.row(j)).squaredNorm() <= tolerance * tolerance) { found = j; break; }
-        }
-    if (found >= 0) rep[i] = found;
-    else cells[c].push_back(i);
-  }
+  std::vector<std::array<long long, 3>> key(n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) key[i][k] = std::llround(V(i, k) / tolerance);
+  std::vector<int> order(rep);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+  for (int i = 1; i < n; ++i)
+    if (key[order[i]] == key[order[i - 1]]) rep[order[i]] = rep[order[i - 1]];
   return rep;
 }
 

@@ -16,8 +16,21 @@ std::vector<char> visible_along(const Mesh& mesh, const Vec3& view, const Vec3& 
     const Vec3 p = mesh.vertices.row(i).transpose();
     screen.row(i) << p.dot(a) / pixel, p.dot(b) / pixel, p.dot(d);
   }
-  const double x0 = std::floor(screen.col(0).minCoeff()), y0 = std::floor(screen.col(1).minCoeff());
-  const int w = static_cast<int>(screen.col(0).maxCoeff() - x0) + 2, h = static_cast<int>(screen.col(1).maxCoeff() - y0) + 2;
+  // The buffer covers the occluders only: what lies outside them is unseen
+  // or, lying behind them all, needs no buffer.
+  Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    if (occluders && !(*occluders)[mesh.triangles(t, 0)]) continue;
+    for (int c = 0; c < 3; ++c) {
+      const auto v = mesh.triangles(t, c);
+      lo = lo.cwiseMin(Eigen::Vector2d(screen(v, 0), screen(v, 1)));
+      hi = hi.cwiseMax(Eigen::Vector2d(screen(v, 0), screen(v, 1)));
+    }
+  }
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  if (lo.x() > hi.x()) return seen;
+  const double x0 = std::floor(lo.x()), y0 = std::floor(lo.y());
+  const int w = static_cast<int>(hi.x() - x0) + 2, h = static_cast<int>(hi.y() - y0) + 2;
   std::vector<float> depth(static_cast<size_t>(w) * h, -std::numeric_limits<float>::infinity());
   auto cell = [&](int x, int y) -> float& { return depth[static_cast<size_t>(y) * w + x]; };
 
@@ -51,9 +64,9 @@ std::vector<char> visible_along(const Mesh& mesh, const Vec3& view, const Vec3& 
       }
   }
 
-  std::vector<char> seen(static_cast<size_t>(n), 0);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const int x = static_cast<int>(screen(i, 0) - x0), y = static_cast<int>(screen(i, 1) - y0);
+    const int x = static_cast<int>(std::floor(screen(i, 0) - x0)), y = static_cast<int>(std::floor(screen(i, 1) - y0));
+    if (x < 0 || y < 0 || x >= w || y >= h) continue;
     seen[i] = screen(i, 2) >= cell(x, y) - tolerance;
   }
   return seen;

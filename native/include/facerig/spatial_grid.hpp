@@ -11,8 +11,8 @@ namespace facerig {
 class SpatialGrid {
  public:
   // points: the set (copied); cell: edge length of a grid cell. The cell is
-  // enlarged if needed so the grid has at most ~4M cells (a flat array:
-  // lookups are an index computation, not a hash).
+  // enlarged if needed so the grid has at most ~4 cells per point (a flat
+  // array: lookups are an index computation, not a hash).
   SpatialGrid(std::vector<Vec3> points, double cell);
 
   // Index of the nearest point to q within max_distance, or -1. Cost grows
