@@ -108,12 +108,13 @@ std::vector<int> widest_slit(const SearchContext& ctx, const std::vector<Cluster
       if (used[i]) continue;
       const Span c = span_of(ctx, clusters[i].members);
       if (c.lo > s.hi + gap || c.hi < s.lo - gap) continue;
-      bool on_line = true;
+      // Most of it on the line: a fissure curves down at its ends.
+      size_t on_line = 0;
       for (int v : clusters[i].members) {
         const Vec3 l = ctx.local(v);
-        on_line &= std::abs(l.y() - (line[0] + line[1] * l.x())) < band;
+        on_line += std::abs(l.y() - (line[0] + line[1] * l.x())) < band;
       }
-      if (!on_line) continue;
+      if (2 * on_line < clusters[i].members.size()) continue;
       slit.insert(slit.end(), clusters[i].members.begin(), clusters[i].members.end());
       used[i] = 1;
       grew = true;

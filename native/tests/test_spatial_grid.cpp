@@ -33,8 +33,10 @@ std::vector<int> brute_within(const std::vector<Vec3>& p, const Vec3& q, double 
 }
 
 struct GridCase {
+  const char* name;
   double cell, radius;
 };
+void PrintTo(const GridCase& c, std::ostream* os) { *os << c.name << " (cell " << c.cell << ", radius " << c.radius << ")"; }
 
 class SpatialGridVsBruteForce : public ::testing::TestWithParam<GridCase> {};
 
@@ -66,11 +68,12 @@ TEST_P(SpatialGridVsBruteForce, NearestAndWithin) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CellSizes, SpatialGridVsBruteForce,
-                         ::testing::Values(GridCase{0.05, 0.05},   // cell = query scale
-                                           GridCase{0.01, 0.08},   // query spans many cells
-                                           GridCase{0.5, 0.03},    // coarse cells
-                                           GridCase{1e-9, 0.05},   // enlarged to the 4M-cell cap
-                                           GridCase{0.05, 10.0})); // radius covers everything
+                         ::testing::Values(GridCase{"matched", 0.05, 0.05},     // cell = query scale
+                                           GridCase{"fine_cells", 0.01, 0.08},  // query spans many cells
+                                           GridCase{"coarse_cells", 0.5, 0.03},
+                                           GridCase{"tiny_cell", 1e-9, 0.05},   // enlarged by the cell cap
+                                           GridCase{"huge_radius", 0.05, 10.0}),  // radius covers everything
+                         [](const ::testing::TestParamInfo<GridCase>& info) { return std::string(info.param.name); });
 
 TEST(SpatialGrid, EmptyAndDegenerateSets) {
   const SpatialGrid empty({}, 0.1);
