@@ -59,14 +59,21 @@ cmake --build "$BUILD_DIR" -j "$JOBS" || die "compilation failed (see above)"
 
 MODULE="$BUILD_DIR/python/facerig_native$EXT_SUFFIX"
 if [[ ! -f "$MODULE" ]]; then
-  others="$(ls "$BUILD_DIR"/python/facerig_native*.so 2>/dev/null | tr '\n' ' ' || true)"
+  others=""
+  for f in "$BUILD_DIR"/python/facerig_native*.so; do
+    [[ -e "$f" ]] || continue
+    tag="$(sed -n 's/.*\.cpython-\([0-9]\)\([0-9]*\)-.*/\1.\2/p' <<<"$(basename "$f")")"
+    others+="  $f (Python ${tag:-unknown})"$'\n'
+  done
   if [[ -n "$others" ]]; then
-    die "the module was built for another Python than Blender's $BLENDER_PY: found $others but Blender needs $(basename "$MODULE") (remove $BUILD_DIR and rebuild)"
+    die "Blender runs Python $BLENDER_PY but the module was built for another Python:
+$others  Blender needs $(basename "$MODULE"). Remove $BUILD_DIR and run ./scripts/build.sh again."
   fi
   die "the build did not produce $MODULE"
 fi
-stale="$(ls "$BUILD_DIR"/python/facerig_native*.so 2>/dev/null | grep -vxF "$MODULE" || true)"
-[[ -z "$stale" ]] || echo "build: note: ignoring modules for other Pythons: $stale"
+for f in "$BUILD_DIR"/python/facerig_native*.so; do
+  [[ -e "$f" && "$f" != "$MODULE" ]] && echo "build: note: ignoring $f (for another Python)"
+done
 
 echo "build: module  $MODULE (Python $BLENDER_PY)"
 echo "build: CLI     $BUILD_DIR/bin/facerig"

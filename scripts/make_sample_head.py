@@ -1,53 +1,58 @@
 #!/usr/bin/env python3
 """Generate the project's own sample head (a test fixture and demo input).
 
-Usage: make_sample_head.py OUT_DIR [--seed N]
+Usage: make_sample_head.py OUT_DIR [--seed N]      (numpy and the standard library)
 
 Writes into OUT_DIR:
-  sample_head.obj             skin (one quad grid, open only at the neck) and
-                              two eyeballs (separate UV spheres)
-  sample_head.mtl             textured skin material, plain eyeball materials
-  sample_head_color.png       1024x1024 skin texture (lips, brows painted)
+  sample_head.obj             "skin" (one connected quad mesh) and the separate
+                              UV spheres "eyeball_L", "eyeball_R"; v/vt faces
+  sample_head.mtl             skin material with map_Kd, plain Kd eye materials
+  sample_head_color.png       1024x1024 skin texture, lips and brows painted
   sample_head.landmarks.json  the 21 reference landmarks, known by construction
 
 Coordinates: centimetres, +Y up, the face looks +Z, the subject's own left is
-+X.  The origin is the head centre, at about eye height half way between the
-ears, so the nose tip lies about 11 cm in front of it.
++X (a head facing you has its L side on your right).  The origin is the head
+centre: on the midline about 1 cm below the eyes and 1 cm above and in front
+of the ear roots.  The nose tip lies about 11 cm in front of it, the crown
+about 12 cm above it, the chin about 11 cm below.
 
 Construction
 ------------
-The skin is one star-shaped surface seen from a point inside the head
-(RAY_ORIGIN): every grid sample is a direction, and the skin point is where the
-ray leaves the head.  This makes the surface an embedding by construction (no
-folds, consistent outward orientation) and lets every feature be a plain
-radial displacement:
+The skin is a star-shaped surface seen from RAY_ORIGIN inside the head: each
+grid sample is a direction, and the skin point is where that ray leaves the
+head.  The surface is therefore an embedding with outward normals by
+construction, and most features are plain radial displacements:
 
-1. Base: the ray's exit radius from a smooth union of a few solids (cranium,
-   mid-face, tapered and tilted jaw, neck).  Its frontal projection (x, y) is
-   the "face chart" in which the facial features are laid out; its side
-   projection (z, y) is the chart for the ears.
-2. Relief: smooth bumps and creases in the face chart are added to the radius:
-   brow ridge, eye sockets, cheekbones, temples, a nose (bridge, tip, alae
-   with the alar crease), philtrum, lips meeting in a sharp mouth line with
-   corner dimples, labiomental fold and chin.
-3. Eyelids: the skin is pushed out to a shell just outside each eyeball, which
-   forms the lid bulges and the upper lid crease.
+1. Base: the exit radius of a smooth union of solids (cranium, cheeks, dental
+   arch, tilted and tapered mandible, neck).  Its frontal projection (x, y)
+   is the "face chart" in which the facial features are laid out, its side
+   projection (z, y) the chart of the ears.
+2. Relief: smooth bumps and creases in the face chart: brow ridge, orbits,
+   cheekbones, temples, a nose (bridge, tip, alae ringed by the alar crease),
+   philtrum, upper and lower lips meeting in a sharp mouth line that ends in
+   corner dimples, labiomental fold, chin.
+3. Eyelids: the skin is pushed out onto a shell just outside each eyeball,
+   which forms the lid bulges and the upper lid crease.
 4. Eye openings: inside each almond-shaped fissure the skin rolls over the lid
-   margin and lines the socket just outside the eyeball (a closed sack behind
-   the globe), so the eyeball shows through an opening in one manifold skin.
-5. Ears: a flap displaced out from the side of the head and leaning back,
-   so the helix rim overhangs the scalp, with a concha bowl, antihelix,
-   tragus and an attached lobe.
-6. Sampling: a longitude/latitude grid whose spacing follows a target edge
-   length (about 2.5 mm on the face), warped around each fissure so that
-   samples gather on the lid margin.  UVs are the grid indices, so the
-   texture is painted from the same chart coordinates as the relief: lips
-   land exactly on the lip bulges and brows above the eyes.
+   margin and ends just outside the eyeball; the rest of the fissure is cut
+   out, so the skin is one manifold surface whose only boundaries are the
+   neck cut and the two eye holes, with the eyeball showing through.
+5. Ears: a flap displaced out from the side of the head (about 2 cm) and
+   leaning away from its front attachment, so the helix rim overhangs the
+   scalp; concha, canal, tragus, antihelix and an attached lobe.
+6. Sampling: a longitude/latitude grid whose spacing follows target edge
+   lengths (about 2.5-3 mm on the face, finer across the eyes and lips),
+   warped radially round each fissure and ear so samples gather on the lid
+   margins and the ear rim.  UVs are the grid indices, and the texture is
+   painted from the same chart coordinates as the relief, so the red lips
+   cover exactly the lip bulges and the brows sit on the brow ridge.
 
-Landmarks are surface points at chart positions fixed by the construction
-(fissure ends, mouth-line ends, lip borders at the midline, ear attachment,
-brow stroke ends, lateral ala point, most anterior nose point).  The seed
-varies the proportions by a few percent; the landmarks follow.
+Landmarks are skin points at chart positions fixed by the construction: the
+fissure ends, the ends of the mouth line, the lip borders on the midline, the
+brow stroke ends, the lateral edge of the ala, the skin in front of the
+tragus, the lowest lobe-cheek junction, and the most anterior nose point
+(found by a dense local search).  The seed varies the proportions by a few
+percent (0 is as seeded as any other); the landmarks follow.
 """
 from __future__ import annotations
 
@@ -66,7 +71,6 @@ RAY_ORIGIN = np.array([0.0, -2.0, -3.0])
 NECK_BOTTOM_Y = -15.5
 TEXTURE_SIZE = 1024
 UP = np.array([0.0, 1.0, 0.0])
-FORWARD = np.array([0.0, 0.0, 1.0])
 
 
 # --------------------------------------------------------------------------
@@ -107,17 +111,6 @@ def directions(phi, theta):
 
 def angles(d):
     return np.arctan2(d[..., 0], d[..., 2]), np.arccos(np.clip(d[..., 1], -1.0, 1.0))
-
-
-def slerp(a, b, t):
-    cos = np.clip(np.sum(a * b, -1, keepdims=True), -1.0, 1.0)
-    omega = np.arccos(cos)
-    so = np.sin(omega)
-    return (np.sin((1.0 - t) * omega) * a + np.sin(t * omega) * b) / so
-
-
-def mirror_x(p):
-    return p * np.array([-1.0, 1.0, 1.0])[: p.shape[-1]]
 
 
 # --------------------------------------------------------------------------
@@ -189,10 +182,10 @@ class Neck:
 @dataclasses.dataclass(frozen=True)
 class EyeShape:
     centre: tuple = (3.08, 1.15, 6.1)   # left eyeball centre
-    radius: float = 1.23
-    lid_thickness: float = 0.16
-    lining_gap: float = 0.04            # socket lining outside the globe
-    inner: tuple = (1.85, 1.03)         # fissure corners, face chart
+    radius: float = 1.22
+    lid_thickness: float = 0.2
+    rim_gap: float = 0.03               # eye hole rim outside the globe
+    inner: tuple = (1.85, 1.12)         # fissure corners, face chart
     outer: tuple = (4.42, 1.24)
     upper: float = 0.6                  # lid arcs above / below the chord
     lower: float = 0.40
@@ -206,7 +199,7 @@ class NoseShape:
     tip_h: float = 1.65
     bridge_w: float = 1.1
     tip_w: float = 1.3
-    tip_r: tuple = (0.8, 0.9, 1.15)     # x, above, below the tip
+    tip_r: tuple = (0.9, 0.95, 1.15)    # x, above, below the tip
     ala: tuple = (1.15, -2.55)
     ala_r: tuple = (0.72, 0.56)
     ala_h: float = 0.68
@@ -244,7 +237,7 @@ class EarShape:
     half_width_lobe: float = 1.3
     half_height: float = 3.15
     protrusion: float = 2.0
-    lean: float = 0.5                   # sideways lean per cm of protrusion
+    lean: float = 0.4                   # sideways lean per cm of protrusion
 
 
 @dataclasses.dataclass(frozen=True)
@@ -264,7 +257,7 @@ def build_head(v: Variation) -> Head:
         Ellipsoid((0.0, 3.6, -1.3), (7.5, 8.7, 9.7), taper=-0.03, squareness=2.35),  # cranium
         Ellipsoid((0.0, -1.5, 1.0), (7.3, 6.3, 8.2)),                        # cheeks, maxilla
         Ellipsoid((0.0, -5.0, 0.8), (6.0, 3.9, 8.3)),                        # dental arch
-        Ellipsoid((0.0, -6.3, 0.2), (5.6 * v.jaw_width, 4.0, 8.3), tilt=0.33, taper=-0.35),  # mandible
+        Ellipsoid((0.0, -6.0, 0.2), (5.6 * v.jaw_width, 4.0, 8.3), tilt=0.33, taper=-0.35),  # mandible
         Neck(centre_z=-2.8, axes=(4.9, 5.1), top_y=1.0, lean=0.15),
     )
     blends = (None, 1.3, 2.0, 1.1, 0.9)     # rounding of each solid's seam with the ones before
@@ -318,7 +311,8 @@ def exit_radius(field, dirs, r_max=40.0, iterations=16):
 def check_star_shaped(head):
     """Every solid must contain RAY_ORIGIN, or its exit radius is undefined."""
     for solid in head.skull:
-        assert solid.field(RAY_ORIGIN[None, :])[0] < 0.0, solid
+        if solid.field(RAY_ORIGIN[None, :])[0] >= 0.0:
+            raise ValueError("RAY_ORIGIN lies outside %r" % (solid,))
 
 
 def base_radius(dirs, head):
@@ -343,7 +337,7 @@ class ChartPoints:
     its (z, y) on the given side (+1 the subject's left, -1 the right)."""
 
     chart: str
-    points: tuple
+    points: object      # (n, 2) array-like
     side: int = 1
 
     def targets(self):
@@ -409,7 +403,7 @@ def temples(x, y, head):
 
 
 def chin(x, y, head):
-    mound = 0.42 * bump(ellipse_r2(x, y, 0.0, -9.0, 2.3, 1.6))
+    mound = 0.42 * bump(ellipse_r2(x, y, 0.0, -8.85, 2.3, 1.6))
     fold = -0.22 * np.exp(-((y + 7.55) / 0.4) ** 2) * bump((x / 2.6) ** 2)
     return mound + fold
 
@@ -436,11 +430,12 @@ def nose(x, y, head):
     n = head.nose
     r2 = ala_r2(x, y, n)
     shape = smax(nose_dorsum(x, y, n), nose_tip(x, y, n), 0.35)
-    wing = n.ala_h * np.clip(1.0 - r2, 0.0, None) ** 0.6
-    shape = smax(shape, wing, 0.2)
-    # the alar crease runs round the top and back of the wing, not under it
+    wing = n.ala_h * np.clip(1.0 - r2, 0.0, None) ** 0.8
+    shape = smax(shape, wing, 0.4)
+    # the alar crease runs round the top and back of the wing, not under it;
+    # it is a few grid spacings wide so that it is resolved
     r = np.sqrt(r2)
-    crease = np.exp(-((r - 1.02) / 0.1) ** 2) * smoothstep(n.ala[1] - 0.5, n.ala[1] - 0.1, y)
+    crease = np.exp(-((r - 1.0) / 0.2) ** 2) * smoothstep(n.ala[1] - 0.7, n.ala[1], y)
     return shape - n.crease_depth * crease
 
 
@@ -480,7 +475,8 @@ def lips(x, y, head):
     below_l = np.where(vl > 1.0, np.exp(-(((vl - 1.0) * hl) / 0.45) ** 2), 1.0)
     lower = m.lower_full * fade ** 0.6 * smoothstep(0.0, 0.5, vl) * (1.0 - 0.2 * smoothstep(0.5, 1.0, vl)) * below_l
     lip = np.where(y >= ym, upper, lower)
-    crease = -m.crease_depth * np.exp(-((y - ym) / 0.09) ** 2) * smoothstep(m.corner_x + 0.15, m.corner_x - 0.3, np.abs(x))
+    crease = -m.crease_depth * np.exp(-((y - ym) / 0.09) ** 2) * \
+        smoothstep(m.corner_x + 0.15, m.corner_x - 0.3, np.abs(x))
     dimple = -0.12 * bump(ellipse_r2(np.abs(x), y, m.corner_x + 0.05, mouth_line_y(m.corner_x, m), 0.35, 0.35))
     return lip + crease + dimple
 
@@ -521,16 +517,17 @@ def lid_profile(t, a, b):
     return (t ** a * (1.0 - t) ** b) / (peak ** a * (1.0 - peak) ** b)
 
 
-def fissure_outline(head, count=200):
-    """Closed almond in the face chart for the left eye: upper lid, then lower."""
+def fissure_lids(head, count=101):
+    """Upper and lower lid margins of the left fissure in the face chart,
+    each from the inner corner to the outer one."""
     e = head.eye
     inner, outer = np.array(e.inner), np.array(e.outer)
     chord = outer - inner
     up = np.array([-chord[1], chord[0]]) / np.linalg.norm(chord)
-    t = np.linspace(0.0, 1.0, count // 2 + 1)
-    upper = inner + t[:, None] * chord + (e.upper * lid_profile(t, 0.85, 1.15))[:, None] * up
-    lower = inner + t[::-1, None] * chord - (e.lower * lid_profile(t[::-1], 1.2, 0.9))[:, None] * up
-    return np.concatenate([upper[:-1], lower[:-1]])
+    t = np.linspace(0.0, 1.0, count)[:, None]
+    upper = inner + t * chord + e.upper * lid_profile(t, 0.85, 1.15) * up
+    lower = inner + t * chord - e.lower * lid_profile(t, 1.2, 0.9) * up
+    return upper, lower
 
 
 def fissure_centre(head):
@@ -570,16 +567,62 @@ class PolarRegion:
 
     def direction(self, r, alpha):
         rho = r * self.outline_radius(alpha)
-        u, w = rho * np.cos(alpha), rho * np.sin(alpha)
+        return self.from_plane(rho * np.cos(alpha), rho * np.sin(alpha))
+
+    def from_plane(self, u, w):
         return normalize(self.centre + u[..., None] * self.e1 + w[..., None] * self.e2)
+
+
+class Fissure:
+    """An eye opening: the directions between the two lid margins.
+
+    Inside, `depth` runs from 0 on either margin to 1 on the midline between
+    them.  The skin rolls over the margin into the opening and ends just
+    outside the eyeball; the samples deeper in are cut out as the hole."""
+
+    def __init__(self, centre_dir, upper_dirs, lower_dirs):
+        self.region = PolarRegion(centre_dir, np.concatenate([upper_dirs, lower_dirs[::-1]]))
+        self.upper = self.sorted_lid(upper_dirs)
+        self.lower = self.sorted_lid(lower_dirs)
+        self.u_min = max(self.upper[0][0], self.lower[0][0])
+        self.u_max = min(self.upper[0][-1], self.lower[0][-1])
+        self.widest = 0.5 * np.max(self.upper[1] - np.interp(self.upper[0], *self.lower))
+
+    def sorted_lid(self, dirs):
+        u, w = self.region.plane(dirs)
+        order = np.argsort(u)
+        return u[order], w[order]
+
+    def margins(self, u):
+        """Plane w of the upper and lower margins at u."""
+        return np.interp(u, *self.upper), np.interp(u, *self.lower)
+
+    def openness(self, u):
+        """1 where the almond is at its widest, falling to 0 at the corners."""
+        top, bottom = self.margins(u)
+        return 0.5 * (top - bottom) / self.widest
+
+    def locate(self, dirs, margin=0.0):
+        """Mask of the directions inside (or within `margin` in the plane of),
+        their depth, upper-half flag and plane coordinate u."""
+        u, w = self.region.plane(dirs)
+        top, bottom = self.margins(u)
+        mid = 0.5 * (top + bottom)
+        inside = (u > self.u_min - margin) & (u < self.u_max + margin) & (w < top + margin) & \
+                 (w > bottom - margin) & (dirs @ self.region.centre > 0.2)
+        upper = w >= mid
+        half = np.maximum(np.where(upper, top - mid, mid - bottom), 1e-9)
+        return inside, 1.0 - np.abs(w - mid) / half, upper, u
 
 
 def fissure_requests(head):
     requests = {}
+    upper, lower = fissure_lids(head)
     for side in (1, -1):
         sign = np.array([side, 1.0])
         requests["fissure_centre", side] = ChartPoints("front", fissure_centre(head) * sign)
-        requests["fissure_outline", side] = ChartPoints("front", fissure_outline(head) * sign)
+        requests["fissure_upper", side] = ChartPoints("front", upper * sign)
+        requests["fissure_lower", side] = ChartPoints("front", lower * sign)
     return requests
 
 
@@ -603,39 +646,39 @@ class RadialWarp:
         return out
 
 
-LID_ROLL = 0.3   # fissure depth (1 - r) over which the skin rolls over the lid margin
+LID_ROLL = 0.22  # fissure depth over which the skin rolls over the lid margin
 
 
 def fissure_density(r):
-    return 1.0 + 2.5 * np.exp(-((r - 1.0) / 0.09) ** 2)
+    return 1.0 + 1.2 * np.exp(-((r - 1.0) / 0.08) ** 2)
 
 
-def fissure_lining(r, alpha, region, head, side):
-    """Skin inside a fissure: over the lid margin, then round the socket."""
+def lid_roll(depth, upper, u, fissure, head, side):
+    """Skin rolling from the lid margin (depth 0) into the opening, to end
+    just outside the eyeball at depth LID_ROLL: the rim of the eye hole."""
     e = head.eye
     centre = eye_centre(head, side)
-    margin_dir = region.direction(np.ones_like(r), alpha)
+    top, bottom = fissure.margins(u)
+    margin_dir = fissure.region.from_plane(u, np.where(upper, top, bottom))
     margin = outer_surface(margin_dir, head)
-    lining_r = e.radius + e.lining_gap
-    start = centre + lining_r * normalize(margin - centre)
-    depth = 1.0 - r
-    roll_end = LID_ROLL
-    s = np.clip(depth / roll_end, 0.0, 1.0)[..., None]
-    control = margin - 0.5 * np.linalg.norm(margin - start, axis=-1, keepdims=True) * margin_dir
-    roll = (1 - s) ** 2 * margin + 2 * s * (1 - s) * control + s * s * start
-    # ease in: the few samples there must step round the globe in small angles
-    t = np.clip((depth - roll_end) / (1.0 - roll_end), 0.0, 1.0)[..., None] ** 2
-    back = np.broadcast_to(-FORWARD, start.shape)
-    socket_dir = slerp(normalize(start - centre), back, np.minimum(t, 0.999))
-    socket = centre + socket_radius(socket_dir @ FORWARD, e)[..., None] * socket_dir
-    return np.where(depth[..., None] < roll_end, roll, socket)
+    on_globe = centre + (e.radius + e.rim_gap) * normalize(margin - centre)
+    # towards the corners there is no globe behind the opening: end the roll
+    # straight behind the margin, so the opening shows right up to its ends
+    behind = margin - 0.3 * margin_dir
+    corner = (1.0 - smoothstep(0.15, 0.6, fissure.openness(u)))[..., None]
+    rim = on_globe + (behind - on_globe) * corner
+    s = np.clip(depth / LID_ROLL, 0.0, 1.0)[..., None]
+    # bulge towards the head's inside first, for a rounded margin
+    control = margin - 0.5 * np.linalg.norm(margin - rim, axis=-1, keepdims=True) * margin_dir
+    roll = (1 - s) ** 2 * margin + 2 * s * (1 - s) * control + s * s * rim
+    return outside_sphere(roll, centre, e.radius + e.rim_gap)
 
 
-def socket_radius(cos_from_front, e):
-    """The lining hugs the globe under the lids, then stands off it behind
-    them, so that its few, large triangles there cannot cut into the globe."""
-    angle = np.degrees(np.arccos(np.clip(cos_from_front, -1.0, 1.0)))
-    return e.radius + e.lining_gap + 0.5 * smoothstep(60.0, 110.0, angle)
+def outside_sphere(p, centre, radius):
+    """Points pushed radially out of a sphere they fall into."""
+    q = p - centre
+    dist = np.linalg.norm(q, axis=-1, keepdims=True)
+    return centre + q * np.maximum(dist, radius) / np.maximum(dist, 1e-9)
 
 
 # --------------------------------------------------------------------------
@@ -680,10 +723,11 @@ def ear_protrusion(s, w, ear):
     flap = smoothstep(-0.25, 2.0, s) * (1.0 - 0.35 * lobe)
     concha_r2 = ellipse_r2(s, w, 1.0, -0.4, 0.8, 1.05)
     bowl = 1.0 - 0.85 * bump(concha_r2)
-    helix = 0.22 * np.exp(-((r - 0.88) / 0.09) ** 2) * rim
-    scapha = -0.12 * np.exp(-((r - 0.75) / 0.07) ** 2) * rim * smoothstep(0.3, 1.2, s)
-    antihelix = 0.2 * np.exp(-((np.sqrt(concha_r2) - 1.35) / 0.17) ** 2) * smoothstep(-1.5, -0.6, w)
-    edge = 1.0 - smoothstep(0.95, 1.22, r)
+    # ridges and grooves at least a grid spacing wide, so they are resolved
+    helix = 0.22 * np.exp(-((r - 0.87) / 0.12) ** 2) * rim
+    scapha = -0.1 * np.exp(-((r - 0.72) / 0.1) ** 2) * rim * smoothstep(0.3, 1.2, s)
+    antihelix = 0.2 * np.exp(-((np.sqrt(concha_r2) - 1.35) / 0.22) ** 2) * smoothstep(-1.5, -0.6, w)
+    edge = 1.0 - smoothstep(0.93, 1.3, r)
     height = ear.protrusion * edge * (flap * bowl + (helix + scapha + antihelix) * smoothstep(-0.2, 0.8, s))
     canal = -0.5 * bump(ellipse_r2(s, w, 0.45, -0.3, 0.3, 0.35))
     tragus = 0.55 * bump(ellipse_r2(s, w, 0.12, -0.35, 0.32, 0.5))
@@ -701,7 +745,7 @@ def ear_offset(p0, head, side):
     away = np.stack([s + 0.6, 0.5 * (w + 0.3)], -1)
     away = away / np.maximum(np.linalg.norm(away, axis=-1, keepdims=True), 1e-6)
     chart_dir = away[..., :1] * back + away[..., 1:] * up          # (z, y)
-    lean = ear.lean * smoothstep(-2.2, -1.2, w) * np.clip(h, 0.0, None)
+    lean = ear.lean * smoothstep(-1.2, 0.2, w) * np.clip(h, 0.0, None)
     out = np.zeros(p0.shape)
     out[..., 0] = side * h
     out[..., 2] = lean * chart_dir[..., 0]
@@ -726,15 +770,22 @@ def outer_surface(dirs, head):
 
 
 def skin_surface(dirs, head, fissures):
-    """Skin points and the lining depth (0 outside the fissures)."""
+    """Skin points; the roll depth (0 outside the fissures, for the texture);
+    which samples fall in the eye holes; and, round the fissures, where a
+    sample would lie on the hole's rim."""
     p = outer_surface(dirs, head)
-    lining = np.zeros(dirs.shape[:-1])
-    for side, region in fissures.items():
-        r, alpha = region.polar(dirs)
-        inside = r < 1.0
-        p[inside] = fissure_lining(r[inside], alpha[inside], region, head, side)
-        lining[inside] = 1.0 - r[inside]
-    return p, lining
+    shape = dirs.shape[:-1]
+    roll, hole, rim = np.zeros(shape), np.zeros(shape, bool), np.full(shape + (3,), np.nan)
+    for side, fissure in fissures.items():
+        inside, depth, upper, u = fissure.locate(dirs)
+        near = fissure.locate(dirs, margin=0.05)[0]
+        rolled = np.clip(depth, 0.0, LID_ROLL)
+        p[inside] = lid_roll(rolled[inside], upper[inside], u[inside], fissure, head, side)
+        rim[near] = lid_roll(np.full(near.sum(), LID_ROLL), upper[near], u[near], fissure, head, side)
+        roll[inside] = rolled[inside]
+        # the grid is too coarse for the thin ends: cut every sample there
+        hole |= inside & (depth >= LID_ROLL * smoothstep(0.15, 0.45, fissure.openness(u)))
+    return p, roll, hole, rim
 
 
 # --------------------------------------------------------------------------
@@ -746,11 +797,10 @@ def band(t, lo, hi, ramp):
     return smoothstep(lo - ramp, lo, t) * smoothstep(hi + ramp, hi, t)
 
 
-# (low, high, edge length): finer rows across the eyes (the fissures and their
-# socket linings need them), the lips and the nose base
-FACE_ROW_BANDS = ((0.45, 1.85, 0.12), (-6.9, -4.2, 0.16), (-4.2, -2.3, 0.21))
+# (low, high, edge length): finer rows across the eyes, the lips and the nose base
+FACE_ROW_BANDS = ((0.3, 2.05, 0.11), (-6.9, -4.2, 0.16), (-4.2, -2.3, 0.21))
 # (low, high, edge length) in |phi|: finer columns across the eyes and ears
-COLUMN_BANDS = ((0.17, 0.42, 0.14), (1.1, 1.95, 0.22))
+COLUMN_BANDS = ((0.17, 0.42, 0.16), (1.1, 1.95, 0.22))
 
 
 def banded_spacing(t, base, bands, ramp):
@@ -762,7 +812,7 @@ def banded_spacing(t, base, bands, ramp):
 
 def row_spacing(y):
     """Target edge length (cm) down the front of the face, by height."""
-    face = banded_spacing(y, 0.29, FACE_ROW_BANDS, 0.3)
+    face = banded_spacing(y, 0.3, FACE_ROW_BANDS, 0.2)
     coarse = np.maximum(smoothstep(5.0, 8.0, y), smoothstep(-10.0, -10.7, y))
     return face + (0.55 - face) * coarse
 
@@ -774,7 +824,7 @@ def side_row_spacing(y):
 
 def column_spacing(phi):
     a = np.abs(phi)
-    return banded_spacing(a, 0.29, COLUMN_BANDS, 0.05) + 0.45 * smoothstep(2.0, 2.3, a)
+    return banded_spacing(a, 0.3, COLUMN_BANDS, 0.05) + 0.5 * smoothstep(2.0, 2.3, a)
 
 
 def resample(param, speed, spacing):
@@ -840,9 +890,9 @@ def grid_directions(head):
     return directions(np.broadcast_to(columns[None, :], theta.shape), theta)
 
 
-def fissure_regions(solved):
-    return {side: PolarRegion(solved["fissure_centre", side][0], solved["fissure_outline", side])
-            for side in (1, -1)}
+def fissures_of(solved):
+    return {side: Fissure(solved["fissure_centre", side][0], solved["fissure_upper", side],
+                          solved["fissure_lower", side]) for side in (1, -1)}
 
 
 def ear_outline_chart(ear, radius=1.0, count=160):
@@ -865,12 +915,12 @@ def ear_regions(solved):
 
 def ear_density(r):
     """Finer sampling over the whole ear, finest across the rim and its fall."""
-    return 1.0 + 0.8 * (1.0 - smoothstep(1.0, 1.35, r)) + 3.0 * np.exp(-((r - 1.02) / 0.15) ** 2)
+    return 1.0 + 0.8 * (1.0 - smoothstep(1.0, 1.35, r)) + 1.2 * np.exp(-((r - 1.05) / 0.2) ** 2)
 
 
 def warp_grid(dirs, fissures, ears):
-    for region in fissures.values():
-        dirs = RadialWarp(region, fissure_density, 1.8).apply(dirs)
+    for fissure in fissures.values():
+        dirs = RadialWarp(fissure.region, fissure_density, 1.8).apply(dirs)
     for region in ears.values():
         dirs = RadialWarp(region, ear_density, 2.4).apply(dirs)
     return dirs
@@ -887,26 +937,69 @@ class Part:
     faces: list            # list of (material, v_idx array (n, k), vt_idx array (n, k))
 
 
-def skin_part(points, pole):
-    """Quad grid closed by a fan at the crown pole, open at the neck.
+def quad_corners(rows, cols):
+    """Grid indices (row, col) of the four corners of every quad, shape
+    (rows - 1, cols, 4), wound for outward normals: down the meridian first,
+    then towards +phi.  Columns wrap round; rows stop at the neck."""
+    r, c = np.meshgrid(np.arange(rows - 1), np.arange(cols), indexing="ij")
+    nxt = (c + 1) % cols
+    corner_rows = np.stack([r, r + 1, r + 1, r], -1)
+    corner_cols = np.stack([c, c, nxt, nxt], -1)
+    return corner_rows, corner_cols
 
-    Vertex order: pole, then rows top to bottom.  Face winding gives outward
-    normals (down the meridian first, then towards +phi)."""
+
+def opening_quads(hole, corner_rows, corner_cols):
+    """Quads to cut out for the eye holes: those touching a hole sample, grown
+    until each hole's rim is a simple loop (no vertex with cut quads on two
+    opposite corners only, no kept quad cut off on all sides)."""
+    cut = hole[corner_rows, corner_cols].any(-1)
+    while True:
+        nw, ne = np.roll(cut, 1, 1)[:-1], cut[:-1]
+        sw, se = np.roll(cut, 1, 1)[1:], cut[1:]
+        pinch = (nw & se & ~ne & ~sw) | (ne & sw & ~nw & ~se)
+        island = ~cut[1:-1] & cut[:-2] & cut[2:] & np.roll(cut, 1, 1)[1:-1] & np.roll(cut, -1, 1)[1:-1]
+        if not pinch.any() and not island.any():
+            return cut
+        grown = cut.copy()
+        rows_p, cols_p = np.nonzero(pinch)          # vertex (j + 1, i) sits between quad rows j, j + 1
+        for dr in (0, 1):
+            for dc in (0, -1):
+                grown[rows_p + dr, (cols_p + dc) % cut.shape[1]] = True
+        grown[1:-1] |= island
+        cut = grown
+
+
+def skin_part(points, pole, hole, rim):
+    """The skin: a quad grid closed by a fan at the crown pole, open at the
+    neck, with the eye holes cut out and their rims moved onto the edge of
+    the lid roll.  Vertex 0 is the pole; grid vertices follow row by row,
+    unused ones (inside the holes) left out.  UVs are the grid indices."""
     rows, cols = points.shape[:2]
-    vertices = np.concatenate([pole[None, :], points.reshape(-1, 3)])
-    vid = 1 + np.arange(rows * cols).reshape(rows, cols)
+    corner_rows, corner_cols = quad_corners(rows, cols)
+    cut = opening_quads(hole, corner_rows, corner_cols)
+    kept = ~cut
+    on_rim = np.zeros((rows, cols), bool)
+    on_rim[corner_rows[cut], corner_cols[cut]] = True
+    used = np.zeros((rows, cols), bool)
+    used[corner_rows[kept], corner_cols[kept]] = True
+    on_rim &= used
+    points = np.where(on_rim[..., None], rim, points)
+
+    index = np.full((rows, cols), -1)
+    index[used] = 1 + np.arange(used.sum())
+    vertices = np.concatenate([pole[None, :], points[used]])
+    quads_v = index[corner_rows, corner_cols][kept]
+    uv_index = corner_rows * (cols + 1) + np.where(corner_cols == 0, np.where(
+        np.arange(4) >= 2, cols, 0), corner_cols)
+    quads_t = uv_index[kept]
+    fan_v = np.stack([np.zeros(cols, int), index[0], np.roll(index[0], -1)], -1)
+    fan_t = np.stack([rows * (cols + 1) + np.arange(cols), np.arange(cols), np.arange(cols) + 1], -1)
+
     u = np.arange(cols + 1) / cols
     v = 1.0 - (np.arange(rows) + 1.0) / rows
     grid_uv = np.stack(np.meshgrid(u, v), -1).reshape(-1, 2)
     pole_uv = np.stack([(np.arange(cols) + 0.5) / cols, np.ones(cols)], -1)
-    uvs = np.concatenate([grid_uv, pole_uv])
-    tid = np.arange(rows * (cols + 1)).reshape(rows, cols + 1)
-    nxt = np.roll(np.arange(cols), -1)
-    quads_v = np.stack([vid[:-1, :], vid[1:, :], vid[1:, nxt], vid[:-1, nxt]], -1).reshape(-1, 4)
-    quads_t = np.stack([tid[:-1, :-1], tid[1:, :-1], tid[1:, 1:], tid[:-1, 1:]], -1).reshape(-1, 4)
-    fan_v = np.stack([np.zeros(cols, int), vid[0, :], vid[0, nxt]], -1)
-    fan_t = np.stack([rows * (cols + 1) + np.arange(cols), tid[0, :-1], tid[0, 1:]], -1)
-    return Part(vertices, uvs, [("skin", fan_v, fan_t), ("skin", quads_v, quads_t)])
+    return Part(vertices, np.concatenate([grid_uv, pole_uv]), [("skin", fan_v, fan_t), ("skin", quads_v, quads_t)])
 
 
 EYE_RINGS_DEG = (9.0, 17.0, 24.0, 30.0)    # pupil and iris edges among them
@@ -1016,7 +1109,9 @@ def nostril_mask(x, y, head):
 
 
 def cheek_flush(x, y, head):
-    return 0.2 * bump(ellipse_r2(np.abs(x), y, 3.8, -2.0, 2.8, 2.2)) + 0.25 * bump(ellipse_r2(x, y, 0.0, -1.8, 1.2, 1.2))
+    cheeks = bump(ellipse_r2(np.abs(x), y, 3.8, -2.0, 2.8, 2.2))
+    nose = bump(ellipse_r2(x, y, 0.0, -1.8, 1.2, 1.2))
+    return 0.2 * cheeks + 0.25 * nose
 
 
 def ear_flush(p, head):
@@ -1032,9 +1127,9 @@ def paint(colour, where, weight, target):
     colour[idx] += (np.asarray(target, np.float32) - colour[idx]) * w
 
 
-def paint_texture(points0, lining, head, rng):
-    """RGB texture from the chart coordinates of the skin grid."""
-    attr = np.concatenate([points0, lining[..., None]], -1).astype(np.float32)
+def paint_texture(points0, roll, head, rng):
+    """RGB texture from the chart coordinates (and lid-roll depth) of the skin grid."""
+    attr = np.concatenate([points0, roll[..., None]], -1).astype(np.float32)
     pole = np.append(base_point(UP[None, :], head)[0], 0.0).astype(np.float32)
     t = grid_attribute_sampler(attr, pole, TEXTURE_SIZE)
     p, depth = t[..., :3], t[..., 3]
@@ -1053,7 +1148,7 @@ def paint_texture(points0, lining, head, rng):
     paint(colour, face & (np.abs(x) < 3.5) & (y > -8.0) & (y < -3.5), chart(lip_mask), (0.72, 0.3, 0.32))
     paint(colour, face & (np.abs(x) < 6.5) & (y > 2.0) & (y < 5.0),
           chart(lambda a, b, h: brow_mask(a, b, h, strands)), (0.16, 0.1, 0.07))
-    # the lid margin keeps the skin colour; the socket lining behind it is red
+    # the lid margin keeps the skin colour; deeper in, the roll turns red
     paint(colour, depth > 0.0, lambda idx: smoothstep(0.6 * LID_ROLL, LID_ROLL, depth[idx]), (0.45, 0.2, 0.2))
     return np.clip(colour * 255.0 + 0.5, 0, 255).astype(np.uint8)
 
@@ -1067,7 +1162,8 @@ def write_png(path, rgb):
 
     header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
     with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(raw, 6))
+                + chunk(b"IEND", b""))
 
 
 # --------------------------------------------------------------------------
@@ -1189,11 +1285,11 @@ def build(out_dir, seed):
     check_star_shaped(head)
     scale = np.array(head.scale)
     solved = solve_charts({**fissure_requests(head), **ear_requests(head), **landmark_requests(head)}, head)
-    fissures = fissure_regions(solved)
+    fissures = fissures_of(solved)
     dirs = warp_grid(grid_directions(head), fissures, ear_regions(solved))
-    points, lining = skin_surface(dirs, head, fissures)
+    points, roll, hole, rim = skin_surface(dirs, head, fissures)
     pole = outer_surface(UP[None, :], head)[0]
-    skin = skin_part(points * scale, pole * scale)
+    skin = skin_part(points * scale, pole * scale, hole, rim * scale)
 
     eye_radius = head.eye.radius * float(scale.min())
     eyes = [eyeball_part(eye_centre(head, side) * scale, eye_radius) for side in (1, -1)]
@@ -1203,7 +1299,7 @@ def build(out_dir, seed):
               [("skin", skin), ("eyeball_L", eyes[0]), ("eyeball_R", eyes[1])])
     write_mtl(os.path.join(out_dir, "sample_head.mtl"), "sample_head_color.png")
     rng = random.Random(seed * 7919 + 1)
-    write_png(os.path.join(out_dir, "sample_head_color.png"), paint_texture(base_point(dirs, head), lining, head, rng))
+    write_png(os.path.join(out_dir, "sample_head_color.png"), paint_texture(base_point(dirs, head), roll, head, rng))
     marks = landmarks(head, solved, skin.vertices, scale)
     with open(os.path.join(out_dir, "sample_head.landmarks.json"), "w") as f:
         json.dump({"mesh": "sample_head.obj", "units": "cm", "landmarks": marks}, f, indent=1)

@@ -1,20 +1,29 @@
 """Render the sample head with its reference landmarks, for a visual check.
 
-Usage: blender -b --python scripts/render_sample_check.py -- OUT_DIR PNG_PREFIX [--wire] [VIEW ...]
+Usage:
+  blender -b --python scripts/render_sample_check.py -- OUT_DIR PNG_PREFIX [--wire] [--check] [VIEW ...]
 
-VIEW is one of front, three_quarter, profile, back, eye, ear, mouth (default:
-front three_quarter profile); --wire overlays the skin's edges.  Landmarks show as small spheres: red mouth /
-lip corners, green eye corners, blue nose, yellow ears, magenta jaw hinges,
-violet brows, cyan lip centres.  Blender's OBJ importer turns the file's +Y up
-into +Z up: an OBJ point (x, y, z) lands at (x, -z, y).
+OUT_DIR holds what scripts/make_sample_head.py wrote.  Each VIEW (see VIEWS;
+default front three_quarter profile, or none with --check) is rendered with
+Cycles to PNG_PREFIX_<view>.png.  --wire overlays the skin's edges; --check
+prints the skin's topology (connected parts, boundary loops, non-manifold
+and inconsistently wound edges) and counts triangle intersections within the
+skin and between the skin and the eyeballs.
+
+Landmarks show as small spheres: red mouth / lip corners, green eye corners,
+blue nose, yellow ear roots, magenta jaw hinges, violet brows, cyan lip
+centres.  Blender's OBJ importer turns the file's +Y up into +Z up: an OBJ
+point (x, y, z) lands at (x, -z, y).
 """
+import collections
 import json
-import math
 import os
 import sys
 
+import bmesh
 import bpy
 from mathutils import Vector
+from mathutils.bvhtree import BVHTree
 
 COLOURS = {
     "mouth_corner": (1.0, 0.05, 0.05), "lip_corner": (1.0, 0.05, 0.05),
@@ -22,7 +31,7 @@ COLOURS = {
     "jaw_hinge": (1.0, 0.0, 1.0), "brow": (0.6, 0.15, 1.0), "lip_": (0.0, 1.0, 1.0),
 }
 
-# camera position (Blender coordinates) and look-at target, per view
+# camera location, look-at target (Blender coordinates) and lens (mm)
 VIEWS = {
     "front": ((0.0, -90.0, 0.0), (0.0, 0.0, -1.0), 85),
     "three_quarter": ((58.0, -68.0, 6.0), (0.0, 0.0, -1.0), 85),
@@ -30,11 +39,11 @@ VIEWS = {
     "back": ((-50.0, 72.0, 12.0), (0.0, 0.0, -1.0), 85),
     "below": ((25.0, -60.0, -45.0), (0.0, 0.0, -4.0), 85),
     "eye": ((9.0, -40.0, 2.0), (3.0, -6.0, 1.2), 85),
-    "ear": ((45.0, -12.0, 0.0), (7.5, 1.5, -1.0), 85),
-    "mouth": ((6.0, -42.0, -5.0), (0.0, -8.0, -5.5), 85),
+    "eye_close": ((5.0, -22.0, 1.5), (3.0, -6.5, 1.2), 85),
     "nose": ((12.0, -40.0, -1.0), (0.0, -9.0, -2.0), 85),
+    "mouth": ((6.0, -42.0, -5.0), (0.0, -8.0, -5.5), 85),
+    "ear": ((45.0, -12.0, 0.0), (7.5, 1.5, -1.0), 85),
     "ear_back": ((30.0, 35.0, 5.0), (7.0, 3.0, -1.0), 85),
-    "ear_close": ((26.0, 2.0, -3.0), (8.0, 3.5, -2.0), 85),
 }
 
 
@@ -49,16 +58,15 @@ def colour_for(name):
     return (1.0, 1.0, 1.0)
 
 
-def emission_material(name, colour):
+def emission_material(name, colour, strength=2.0):
     mat = bpy.data.materials.new(name)
     mat.use_nodes = True
     nodes = mat.node_tree.nodes
     nodes.clear()
-    out = nodes.new("ShaderNodeOutputMaterial")
-    em = nodes.new("ShaderNodeEmission")
-    em.inputs["Color"].default_value = colour + (1.0,)
-    em.inputs["Strength"].default_value = 2.0
-    mat.node_tree.links.new(em.outputs[0], out.inputs[0])
+    emission = nodes.new("ShaderNodeEmission")
+    emission.inputs["Color"].default_value = colour + (1.0,)
+    emission.inputs["Strength"].default_value = strength
+    mat.node_tree.links.new(emission.outputs[0], nodes.new("ShaderNodeOutputMaterial").inputs[0])
     return mat
 
 
@@ -73,15 +81,25 @@ def add_markers(landmarks, radius):
         sphere.data.materials.append(emission_material("m_" + name, colour_for(name)))
 
 
-def add_light(name, kind, location, energy, size=10.0):
-    data = bpy.data.lights.new(name, kind)
+def add_wireframe(obj):
+    """Dark edge overlay: a wireframe-modified copy of the object."""
+    wire = obj.copy()
+    wire.data = obj.data.copy()
+    bpy.context.scene.collection.objects.link(wire)
+    modifier = wire.modifiers.new("wire", "WIREFRAME")
+    modifier.thickness = 0.012
+    modifier.use_replace = True
+    wire.data.materials.clear()
+    wire.data.materials.append(emission_material("wire", (0.05, 0.05, 0.08)))
+
+
+def add_light(name, location, energy, size=30.0):
+    data = bpy.data.lights.new(name, "AREA")
     data.energy = energy
-    if kind == "AREA":
-        data.size = size
+    data.size = size
     light = bpy.data.objects.new(name, data)
     light.location = location
-    direction = Vector((0, 0, 0)) - light.location
-    light.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
+    light.rotation_euler = (-light.location).to_track_quat("-Z", "Y").to_euler()
     bpy.context.scene.collection.objects.link(light)
 
 
@@ -89,55 +107,120 @@ def setup_scene():
     scene = bpy.context.scene
     scene.render.engine = "CYCLES"
     scene.cycles.samples = 32
-    scene.cycles.use_denoising = False
+    scene.cycles.use_denoising = False       # Debian's Blender has no denoiser
     scene.render.resolution_x = scene.render.resolution_y = 800
-    scene.world = bpy.data.worlds.new("w")
+    scene.world = bpy.data.worlds.new("world")
     scene.world.use_nodes = True
-    scene.world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.25, 0.27, 0.3, 1.0)
-    scene.world.node_tree.nodes["Background"].inputs["Strength"].default_value = 0.6
-    add_light("key", "AREA", (35.0, -60.0, 35.0), 60000.0, 30.0)
-    add_light("fill", "AREA", (-50.0, -40.0, 5.0), 20000.0, 30.0)
-    add_light("rim", "AREA", (0.0, 60.0, 40.0), 20000.0, 30.0)
-
-
-def add_wireframe(obj):
-    """Dark edge overlay: a wireframe-modified copy of the skin."""
-    wire = obj.copy()
-    wire.data = obj.data.copy()
-    bpy.context.scene.collection.objects.link(wire)
-    mod = wire.modifiers.new("wire", "WIREFRAME")
-    mod.thickness = 0.012
-    mod.use_replace = True
-    wire.data.materials.clear()
-    wire.data.materials.append(emission_material("wire", (0.05, 0.05, 0.08)))
+    background = scene.world.node_tree.nodes["Background"]
+    background.inputs["Color"].default_value = (0.25, 0.27, 0.3, 1.0)
+    background.inputs["Strength"].default_value = 0.6
+    add_light("key", (35.0, -60.0, 35.0), 60000.0)
+    add_light("fill", (-50.0, -40.0, 5.0), 20000.0)
+    add_light("rim", (0.0, 60.0, 40.0), 20000.0)
 
 
 def render_view(name, prefix):
     location, target, lens = VIEWS[name]
-    cam_data = bpy.data.cameras.new("cam_" + name)
-    cam_data.lens = lens
-    cam_data.clip_start = 1.0
-    cam = bpy.data.objects.new("cam_" + name, cam_data)
-    cam.location = location
-    cam.rotation_euler = (Vector(target) - Vector(location)).to_track_quat("-Z", "Y").to_euler()
-    bpy.context.scene.collection.objects.link(cam)
-    bpy.context.scene.camera = cam
+    camera_data = bpy.data.cameras.new("cam_" + name)
+    camera_data.lens = lens
+    camera_data.clip_start = 1.0
+    camera = bpy.data.objects.new("cam_" + name, camera_data)
+    camera.location = location
+    camera.rotation_euler = (Vector(target) - Vector(location)).to_track_quat("-Z", "Y").to_euler()
+    bpy.context.scene.collection.objects.link(camera)
+    bpy.context.scene.camera = camera
     bpy.context.scene.render.filepath = "%s_%s.png" % (prefix, name)
     bpy.ops.render.render(write_still=True)
+
+
+def triangulated(obj):
+    bm = bmesh.new()
+    bm.from_mesh(obj.data)
+    bm.transform(obj.matrix_world)
+    bmesh.ops.triangulate(bm, faces=bm.faces[:])
+    bm.faces.ensure_lookup_table()
+    return bm
+
+
+def boundary_loops(bm):
+    neighbours = collections.defaultdict(list)
+    for edge in bm.edges:
+        if edge.is_boundary:
+            a, b = (v.index for v in edge.verts)
+            neighbours[a].append(b)
+            neighbours[b].append(a)
+    return component_sizes(neighbours)
+
+
+def component_sizes(neighbours):
+    seen, sizes = set(), []
+    for start in neighbours:
+        if start in seen:
+            continue
+        stack, size = [start], 0
+        while stack:
+            v = stack.pop()
+            if v not in seen:
+                seen.add(v)
+                size += 1
+                stack.extend(neighbours[v])
+        sizes.append(size)
+    return sizes
+
+
+def badly_wound_edges(bm):
+    """Interior edges that both of their triangles run in the same direction."""
+    count = 0
+    for edge in bm.edges:
+        if len(edge.link_faces) == 2:
+            a, b = edge.verts
+            forward = [f.verts[(list(f.verts).index(a) + 1) % 3] == b for f in edge.link_faces]
+            count += forward[0] == forward[1]
+    return count
+
+
+def intersecting_pairs(tree_a, bm_a, tree_b=None):
+    """Intersecting triangle pairs; within one mesh, neighbours are ignored."""
+    if tree_b is not None:
+        return len(tree_a.overlap(tree_b))
+    pairs = 0
+    for i, j in tree_a.overlap(tree_a):
+        if i < j and not {v.index for v in bm_a.faces[i].verts} & {v.index for v in bm_a.faces[j].verts}:
+            pairs += 1
+    return pairs
+
+
+def check_meshes():
+    skin = triangulated(bpy.data.objects["skin"])
+    neighbours = {v.index: [e.other_vert(v).index for e in v.link_edges] for v in skin.verts}
+    print("skin: %d vertices, %d triangles, %d connected part(s)" % (
+        len(skin.verts), len(skin.faces), len(component_sizes(neighbours))))
+    print("boundary loops (vertices each):", boundary_loops(skin))
+    print("non-manifold edges:", sum(not e.is_manifold and not e.is_boundary for e in skin.edges))
+    print("inconsistently wound edges:", badly_wound_edges(skin))
+    tree = BVHTree.FromBMesh(skin)
+    print("skin self-intersections:", intersecting_pairs(tree, skin))
+    for name in ("eyeball_L", "eyeball_R"):
+        eye = triangulated(bpy.data.objects[name])
+        print("%s: %d vertices, intersections with skin: %d" % (
+            name, len(eye.verts), intersecting_pairs(tree, skin, BVHTree.FromBMesh(eye))))
 
 
 def main():
     args = sys.argv[sys.argv.index("--") + 1:]
     out_dir, prefix = args[0], args[1]
-    wire = "--wire" in args
-    views = [a for a in args[2:] if a != "--wire"] or ["front", "three_quarter", "profile"]
+    flags = {a for a in args[2:] if a.startswith("--")}
+    views = [a for a in args[2:] if not a.startswith("--")]
+    if not views and "--check" not in flags:
+        views = ["front", "three_quarter", "profile"]
     bpy.ops.wm.read_factory_settings(use_empty=True)
     bpy.ops.import_scene.obj(filepath=os.path.join(out_dir, "sample_head.obj"), axis_forward="-Z", axis_up="Y")
-    if wire:
+    if "--check" in flags:
+        check_meshes()
+    if "--wire" in flags:
         add_wireframe(bpy.data.objects["skin"])
     with open(os.path.join(out_dir, "sample_head.landmarks.json")) as f:
-        landmarks = json.load(f)["landmarks"]
-    add_markers(landmarks, 0.22)
+        add_markers(json.load(f)["landmarks"], 0.22)
     setup_scene()
     for name in views:
         render_view(name, prefix)

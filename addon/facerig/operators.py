@@ -4,6 +4,7 @@ import numpy as np
 
 from . import api, markers, mesh_io, native
 from .errors import FaceRigError
+from .registration import class_registrar
 
 
 def _marker_size(world_points):
@@ -69,15 +70,4 @@ class FACERIG_OT_detect_landmarks(bpy.types.Operator):
 
 
 classes = (FACERIG_OT_detect_landmarks,)
-
-
-def register():
-    for cls in classes:
-        if not getattr(cls, "is_registered", False):
-            bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(classes):
-        if getattr(cls, "is_registered", False):
-            bpy.utils.unregister_class(cls)
+register, unregister = class_registrar(classes)

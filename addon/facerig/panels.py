@@ -1,6 +1,8 @@
 """The "Face Rig" sidebar panel of the 3D Viewport."""
 import bpy
 
+from .registration import class_registrar
+
 from . import markers, native
 
 
@@ -28,15 +30,4 @@ class FACERIG_PT_main(bpy.types.Panel):
 
 
 classes = (FACERIG_PT_main,)
-
-
-def register():
-    for cls in classes:
-        if not getattr(cls, "is_registered", False):
-            bpy.utils.register_class(cls)
-
-
-def unregister():
-    for cls in reversed(classes):
-        if getattr(cls, "is_registered", False):
-            bpy.utils.unregister_class(cls)
+register, unregister = class_registrar(classes)

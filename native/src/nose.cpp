@@ -13,16 +13,14 @@ void find_nose(const SearchContext& ctx, Landmarks& out) {
   out[Landmark::nose_tip] = point_at(ctx.mesh, ctx.frame().nose_vertex, 1.0);
   for (int side : {+1, -1}) {
     const Landmark wing = side > 0 ? Landmark::nose_wing_L : Landmark::nose_wing_R;
-    const int seed = place_seed(ctx, side * o.nose_wing_seed_x * ctx.unit(), o.nose_wing_seed_y * ctx.unit(), front);
-    const GrownRegion region = search_region(ctx, seed, o.nose_wing_radius, ctx.analysis.skin);
-    const std::vector<int> cand = geometric_candidates(ctx, region, o.candidate_quantile, front);
-    const auto clusters = cluster_in_region(ctx, region, cand);
-    if (clusters.empty()) {
+    const FeatureSearch s =
+        search_front(ctx, side * o.nose_wing_seed_x, o.nose_wing_seed_y, o.nose_wing_radius, o.candidate_quantile);
+    if (s.clusters.empty()) {
       out[wing] = missing("no nose wing found beside the nose tip");
       continue;
     }
-    const Cluster& c = clusters.front();
-    trace(ctx, side > 0 ? "nose_wing_L" : "nose_wing_R", region, cand, c.members);
+    const Cluster& c = s.clusters.front();
+    trace(ctx, side > 0 ? "nose_wing_L" : "nose_wing_R", s.region, s.candidates, c.members);
     // The alar groove arcs around the wing and runs on down and out along the
     // lip; the landmark is the widest point of the arc, so only the groove
     // at the wing's height counts.
@@ -37,14 +35,14 @@ void find_nose(const SearchContext& ctx, Landmarks& out) {
     // medial to it: the frontmost seen vertex there.
     const Vec3 g = ctx.local(widest);
     int alare = widest;
-    for (int v : region.vertices) {
+    for (int v : s.region.vertices) {
       const Vec3 l = ctx.local(v);
       if (!front[v] || side * (l.x() - g.x()) > 0 || std::hypot(l.x() - g.x(), l.y() - g.y()) > o.nose_wing_rim * ctx.unit())
         continue;
       if (l.z() > ctx.local(alare).z()) alare = v;
     }
     widest = alare;
-    out[wing] = point_at(ctx.mesh, widest, double(c.members.size()) / double(cand.size()));
+    out[wing] = point_at(ctx.mesh, widest, double(c.members.size()) / double(s.candidates.size()));
   }
 }
 

@@ -123,6 +123,16 @@ std::vector<int> widest_slit(const SearchContext& ctx, const std::vector<Cluster
   return slit;
 }
 
+FeatureSearch search_front(const SearchContext& ctx, double x, double y, double radius, double quantile) {
+  const auto& front = ctx.analysis.front;
+  FeatureSearch s;
+  const int seed = place_seed(ctx, x * ctx.unit(), y * ctx.unit(), front);
+  s.region = search_region(ctx, seed, radius, ctx.analysis.skin);
+  s.candidates = geometric_candidates(ctx, s.region, quantile, front);
+  s.clusters = cluster_in_region(ctx, s.region, s.candidates);
+  return s;
+}
+
 void trace(const SearchContext& ctx, const std::string& feature, const GrownRegion& region,
            const std::vector<int>& candidates, const std::vector<int>& chosen) {
   if (ctx.traces) ctx.traces->push_back({feature, region.vertices, candidates, chosen});

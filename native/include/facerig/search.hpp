@@ -46,6 +46,17 @@ std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegi
 // with the clusters lying along its line (see GeometricOptions::slit_band).
 std::vector<int> widest_slit(const SearchContext& ctx, const std::vector<Cluster>& clusters);
 
+// One front-of-face search (paper fig. 3): the seed at frame-local (x, y)
+// (fractions of the unit), the region grown over the skin within `radius`,
+// its candidates seen from the front (see geometric_candidates) and their
+// clusters, largest first.
+struct FeatureSearch {
+  GrownRegion region;
+  std::vector<int> candidates;
+  std::vector<Cluster> clusters;
+};
+FeatureSearch search_front(const SearchContext& ctx, double x, double y, double radius, double quantile);
+
 // Records a search when the caller asked for traces.
 void trace(const SearchContext& ctx, const std::string& feature, const GrownRegion& region,
            const std::vector<int>& candidates, const std::vector<int>& chosen);
