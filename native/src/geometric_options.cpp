@@ -23,6 +23,8 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"hinge_forward", &O::hinge_forward},
       {"hinge_drop", &O::hinge_drop},
       {"candidate_quantile", &O::candidate_quantile},
+      {"gaussian_sign_test", &O::gaussian_sign_test},
+      {"flat_angle", &O::flat_angle},
       {"eye_quantile", &O::eye_quantile},
       {"merge_distance", &O::merge_distance},
       {"slit_band", &O::slit_band},

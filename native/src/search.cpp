@@ -22,6 +22,24 @@ GrownRegion search_region(const SearchContext& ctx, int seed, double radius, con
   return grow_region(ctx.mesh, ctx.analysis.topology, seed, radius * ctx.unit(), &allowed);
 }
 
+namespace {
+
+// Paper section 2.1: where the normal turns fast, the sign of the Gaussian
+// curvature (angle deficit only, so uneven density does not matter) must
+// change around the vertex for it to be a feature and not a smooth bend.
+bool gaussian_sign_changes(const SearchContext& ctx, int v) {
+  const auto& deficit = ctx.analysis.fields.angle_deficit;
+  const double flat = ctx.options.flat_angle;
+  bool positive = deficit[v] > flat, negative = deficit[v] < -flat;
+  ctx.analysis.topology.for_each_neighbour(v, [&](int j) {
+    positive |= deficit[j] > flat;
+    negative |= deficit[j] < -flat;
+  });
+  return positive && negative;
+}
+
+}  // namespace
+
 std::vector<int> geometric_candidates(const SearchContext& ctx, const GrownRegion& region, double q,
                                       const std::vector<char>& seen) {
   // The share is of surface area, not of vertices: a mesh that is dense
@@ -41,8 +59,9 @@ std::vector<int> geometric_candidates(const SearchContext& ctx, const GrownRegio
   double covered = 0;
   for (int v : seen_vertices) {
     if (covered >= (1.0 - q) * total) break;
-    out.push_back(v);
     covered += area[v];
+    if (ctx.options.gaussian_sign_test > 0 && !gaussian_sign_changes(ctx, v)) continue;
+    out.push_back(v);
   }
   std::sort(out.begin(), out.end());
   return out;

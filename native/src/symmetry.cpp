@@ -1,6 +1,7 @@
 #include "facerig/symmetry.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -38,40 +39,59 @@ std::vector<Vec3> hemisphere(int n) {
   return dirs;
 }
 
+// Mirror ICP: reflect the points in the current plane, match each to its
+// nearest point, and find the rigid motion (Kabsch) that best lays the
+// reflected points onto their matches. Motion after reflection is a new
+// improper isometry x -> A x + t; for a symmetric surface it is a reflection,
+// whose plane is the update: the normal is the direction A flips (the null
+// vector of A + I) and the plane halves the way from x to its image.
+// (Estimating the normal from the match vectors directly is biased: the
+// nearest point slides along the surface wherever the surface is oblique.)
 MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, MirrorPlane m, double cap) {
   std::vector<double> dist;
-  for (int iter = 0; iter < 12; ++iter) {
-    std::vector<std::pair<Vec3, Vec3>> pairs;
+  std::vector<std::pair<Vec3, Vec3>> pairs;  // (reflected point, its match)
+  for (int iter = 0; iter < 15; ++iter) {
+    pairs.clear();
     dist.clear();
     for (const Vec3& p : pts) {
-      const int j = grid.nearest(reflect(p, m), cap);
+      const Vec3 r = reflect(p, m);
+      const int j = grid.nearest(r, cap);
       if (j < 0) continue;
-      pairs.emplace_back(p, grid.point(j));
-      dist.push_back((grid.point(j) - reflect(p, m)).norm());
+      pairs.emplace_back(r, grid.point(j));
+      dist.push_back((grid.point(j) - r).norm());
     }
     if (pairs.size() < 8) break;
     std::vector<double> sorted = dist;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double keep = 2.5 * sorted[sorted.size() / 2] + 1e-12;
-    // p and its partner q are mirror images: q - p lies along the normal and
-    // their midpoint on the plane.
-    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
-    Vec3 mid = Vec3::Zero();
+    Vec3 cr = Vec3::Zero(), cq = Vec3::Zero();
     int used = 0;
-    for (size_t k = 0; k < pairs.size(); ++k) {
-      if (dist[k] > keep) continue;
-      const Vec3 d = pairs[k].second - pairs[k].first;
-      scatter += d * d.transpose();
-      mid += 0.5 * (pairs[k].first + pairs[k].second);
-      ++used;
-    }
+    for (size_t k = 0; k < pairs.size(); ++k)
+      if (dist[k] <= keep) { cr += pairs[k].first; cq += pairs[k].second; ++used; }
     if (used < 8) break;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
-    Vec3 n = eig.eigenvectors().col(2);
+    cr /= used;
+    cq /= used;
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (size_t k = 0; k < pairs.size(); ++k)
+      if (dist[k] <= keep) H += (pairs[k].first - cr) * (pairs[k].second - cq).transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+    D(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1 : 1;
+    const Eigen::Matrix3d R = svd.matrixV() * D * svd.matrixU().transpose();
+    // The whole map: x -> R (S x) + t with S the current reflection.
+    const Eigen::Matrix3d S = Eigen::Matrix3d::Identity() - 2 * m.normal * m.normal.transpose();
+    const Eigen::Matrix3d A = R * S;
+    const Vec3 t = cq - R * cr + R * (2 * m.normal.dot(m.point) * m.normal);
+    Eigen::JacobiSVD<Eigen::Matrix3d> flip(A + Eigen::Matrix3d::Identity(), Eigen::ComputeFullV);
+    Vec3 n = flip.matrixV().col(2);
     if (n.dot(m.normal) < 0) n = -n;
-    const bool settled = n.dot(m.normal) > 1 - 1e-7;  // within 0.03 degrees
+    // A point on the plane: half way from the centroid c to its image A c + t.
+    Vec3 c = Vec3::Zero();
+    for (const Vec3& p : pts) c += p;
+    c /= double(pts.size());
+    const bool settled = n.dot(m.normal) > 1 - 1e-8;
     m.normal = n;
-    m.point = mid / used;
+    m.point = 0.5 * (c + A * c + t);
     if (settled) break;
   }
   return m;
@@ -113,8 +133,8 @@ MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
   // (the candidates below are 13 degrees apart); the fine one is tight.
   const double coarse_cap = 0.1 * rms, fine_cap = 0.04 * rms;
   const SpatialGrid coarse(pts, coarse_cap), fine(pts, fine_cap);
-  const std::vector<Vec3> score_sources = subsample(pts, 200), refine_sources = subsample(pts, 500),
-                          fine_sources = subsample(pts, 1500);
+  const std::vector<Vec3> score_sources = subsample(pts, 400), refine_sources = subsample(pts, 1000),
+                          fine_sources = subsample(pts, 3000);
 
   // Coarse: a sphere of directions (about 13 degrees apart, which the
   // refinement closes) plus the principal axes and the file's own axes,

@@ -62,6 +62,10 @@ struct GeometricOptions {
   // fraction of the region's vertices (paper: normal difference above a
   // threshold; a quantile adapts it to every mesh's resolution and noise).
   double candidate_quantile = 0.8;
+  // The paper's second test: keep a candidate only where the sign of the
+  // Gaussian curvature changes within its one-ring (1 = on, 0 = off), with
+  // angle deficits under flat_angle radians counted as flat.
+  double gaussian_sign_test = 0, flat_angle = 0.002;
   double eye_quantile = 0.9;  // the same for the eye opening: only its sharpest fold
   double merge_distance = 0.025;     // clustering threshold (paper section 2.2)
   // A slit (eye opening, mouth line) may break into several clusters along
