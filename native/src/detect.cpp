@@ -41,7 +41,7 @@ double face_lean(const Landmarks& l, const HeadFrame& f) {
 
 std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                                      const HeadFrame& frame) {
-  // A 1/250-width buffer resolves eye corners; the tolerance lets vertices on
+  // A 1/250-width buffer resolves the lids (1/160 costs accuracy); the tolerance lets vertices on
   // steep flanks (nose sides) count as seen. The skin and the closed parts
   // (eyeballs, teeth) occlude: they hide the sockets behind them. Open parts
   // (lashes, the thin shells some heads lay over the eyes) would hide the lids.

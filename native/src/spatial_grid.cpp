@@ -14,8 +14,8 @@ SpatialGrid::SpatialGrid(std::vector<Vec3> points, double cell) : points_(std::m
   }
   const Vec3 extent = hi - lo;
   // Points on a surface fill few cells of a 3-D grid: cap the cells at a
-  // few per point, or the empty cells cost more than the queries save.
-  const double max_cells = std::max(4096.0, 4.0 * double(points_.size()));
+  // few dozen per point, or the empty cells cost more than the queries save.
+  const double max_cells = std::max(4096.0, 32.0 * double(points_.size()));
   const double min_cell = std::cbrt(extent.x() * extent.y() * extent.z() / max_cells);
   cell_ = std::max({cell, min_cell, 1e-12 * (1.0 + extent.norm())});
   origin_ = lo;

@@ -50,7 +50,7 @@ std::vector<Vec3> hemisphere(int n) {
 MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, MirrorPlane m, double cap) {
   std::vector<double> dist;
   std::vector<std::pair<Vec3, Vec3>> pairs;  // (reflected point, its match)
-  for (int iter = 0; iter < 15; ++iter) {
+  for (int iter = 0; iter < 10; ++iter) {
     pairs.clear();
     dist.clear();
     for (const Vec3& p : pts) {
@@ -125,44 +125,47 @@ MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
   rms = std::sqrt(rms / double(pts.size()));
   if (rms <= 0) return best;
 
-  // Each grid answers nearest-point queries within about one cell, always
-  // against all the points: against a sparse copy, sampling noise would
-  // hide how much better the true plane mirrors than a near-symmetry does.
-  // Only the mirrored sources are few.
-  // The coarse cap tolerates a candidate some 6 degrees off the true plane
-  // (the candidates below are 13 degrees apart); the fine one is tight.
-  const double coarse_cap = 0.1 * rms, fine_cap = 0.04 * rms;
-  const SpatialGrid coarse(pts, coarse_cap), fine(pts, fine_cap);
-  const std::vector<Vec3> score_sources = subsample(pts, 400), refine_sources = subsample(pts, 1000),
-                          fine_sources = subsample(pts, 3000);
+  // Each grid answers nearest-point queries within about one cell. The
+  // search narrows in stages: a wide net on a sparse copy of the points
+  // finds the basins (a wide cap tolerates candidates 20 degrees off), then
+  // the survivors are refined against all the points with tighter caps:
+  // against a sparse copy, sampling noise would hide how much better the
+  // true plane mirrors than a near-symmetry (a round skull is almost
+  // symmetric front to back) does.
+  const double wide_cap = 0.2 * rms, coarse_cap = 0.1 * rms, fine_cap = 0.04 * rms;
+  const SpatialGrid wide(subsample(pts, 2000), wide_cap), coarse(pts, coarse_cap), fine(pts, fine_cap);
 
-  // Coarse: a sphere of directions (about 13 degrees apart, which the
-  // refinement closes) plus the principal axes and the file's own axes,
-  // one of which is the answer for most heads.
-  std::vector<Vec3> dirs = hemisphere(200);
+  // Candidates: a sphere of directions (about 25 degrees apart) plus the
+  // file's own axes (the answer for most heads) and the principal axes (of
+  // an exactly symmetric set, one is exactly the plane's normal).
+  std::vector<Vec3> dirs = hemisphere(70);
   for (int k = 0; k < 3; ++k) dirs.push_back(Vec3::Unit(k));
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  // Of a symmetric set, one principal axis is exactly the plane's normal.
   for (const Vec3& p : pts) cov += (p - centre) * (p - centre).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   for (int k = 0; k < 3; ++k) dirs.push_back(eig.eigenvectors().col(k));
-  std::vector<std::pair<double, Vec3>> scored;
+  std::vector<std::pair<double, MirrorPlane>> stage;
+  const std::vector<Vec3> few = subsample(pts, 100);
   for (const Vec3& d : dirs) {
     const MirrorPlane m{centre, d.normalized(), 0};
-    scored.emplace_back(mirror_error(score_sources, coarse, m, coarse_cap), m.normal);
+    stage.emplace_back(mirror_error(few, wide, m, wide_cap), m);
   }
-  std::sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-
-  // Near-symmetries (a round skull is almost symmetric front to back) score
-  // close to the true plane on sparse points: the candidates are compared
-  // after the fine refinement, on all the points.
-  double best_error = 1e300;
-  for (size_t k = 0; k < std::min<size_t>(4, scored.size()); ++k) {
-    MirrorPlane m = refine(refine_sources, coarse, {centre, scored[k].second, 0}, coarse_cap);
-    m = refine(fine_sources, fine, m, fine_cap);
-    const double e = mirror_error(fine_sources, fine, m, fine_cap);
-    if (e < best_error) { best_error = e; best = m; }
-  }
+  // Each stage refines its best `keep` planes on a grid and scores them there.
+  auto narrow = [&](size_t keep, const SpatialGrid& grid, double cap, size_t sources) {
+    std::sort(stage.begin(), stage.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    stage.resize(std::min(keep, stage.size()));
+    const std::vector<Vec3> from = subsample(pts, sources);
+    for (auto& [error, m] : stage) {
+      m = refine(from, grid, m, cap);
+      error = mirror_error(from, grid, m, cap);
+    }
+  };
+  narrow(6, wide, wide_cap, 200);
+  narrow(3, coarse, coarse_cap, 300);
+  narrow(2, fine, fine_cap, 1000);
+  std::sort(stage.begin(), stage.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  best = stage.front().second;
+  const double best_error = stage.front().first;
   best.error = best_error / rms;
   return best;
 }

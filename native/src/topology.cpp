@@ -50,41 +50,50 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
   const Eigen::Index T = mesh.triangles.rows();
   topo.representative = weld(mesh.vertices, weld_tolerance);
 
-  // Undirected edges of non-degenerate welded triangles, sorted so equal
-  // edges are adjacent: multiplicity 1 is an open boundary, >2 non-manifold.
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(static_cast<size_t>(3 * T));
-  std::vector<int> face_count(n + 1, 0);
-  for (Eigen::Index t = 0; t < T; ++t) {
-    const Eigen::Vector3i f = welded_triangle(mesh, topo, t);
-    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;
-    for (int c = 0; c < 3; ++c) {
-      const int a = f[c], b = f[(c + 1) % 3];
-      edges.emplace_back(std::min(a, b), std::max(a, b));
-      ++face_count[f[c]];
+  // Undirected edges (a < b) of the non-degenerate welded triangles,
+  // bucketed by their lower end (a counting sort: linear in the mesh), each
+  // small bucket sorted so equal edges are adjacent. Multiplicity 1 is an
+  // open boundary, more than 2 a non-manifold edge.
+  std::vector<int> face_count(n + 1, 0), bucket_start(n + 1, 0);
+  auto for_each_edge = [&](auto&& f) {
+    for (Eigen::Index t = 0; t < T; ++t) {
+      const Eigen::Vector3i w = welded_triangle(mesh, topo, t);
+      if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) continue;
+      for (int c = 0; c < 3; ++c) f(std::min(w[c], w[(c + 1) % 3]), std::max(w[c], w[(c + 1) % 3]), w[c]);
     }
-  }
-  std::sort(edges.begin(), edges.end());
+  };
+  for_each_edge([&](int a, int, int corner) {
+    ++bucket_start[a + 1];
+    ++face_count[corner];
+  });
+  for (int v = 0; v < n; ++v) bucket_start[v + 1] += bucket_start[v];
+  std::vector<int> upper(static_cast<size_t>(bucket_start[n]));
+  std::vector<int> fill(bucket_start.begin(), bucket_start.end() - 1);
+  for_each_edge([&](int a, int b, int) { upper[fill[a]++] = b; });
 
   topo.boundary.assign(n, 0);
   std::vector<int> degree(n + 1, 0);
   std::vector<std::pair<int, int>> unique_edges;
-  unique_edges.reserve(edges.size() / 2 + 1);
-  for (size_t i = 0; i < edges.size();) {
-    size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    const auto [a, b] = edges[i];
-    if (j - i != 2) topo.boundary[a] = topo.boundary[b] = 1;
-    unique_edges.push_back(edges[i]);
-    ++degree[a];
-    ++degree[b];
-    i = j;
+  unique_edges.reserve(upper.size() / 2 + 1);
+  for (int a = 0; a < n; ++a) {
+    const auto first = upper.begin() + bucket_start[a], last = upper.begin() + bucket_start[a + 1];
+    std::sort(first, last);
+    for (auto i = first; i != last;) {
+      auto j = i;
+      while (j != last && *j == *i) ++j;
+      const int b = *i;
+      if (j - i != 2) topo.boundary[a] = topo.boundary[b] = 1;
+      unique_edges.emplace_back(a, b);
+      ++degree[a];
+      ++degree[b];
+      i = j;
+    }
   }
 
   topo.ring_offsets.assign(n + 1, 0);
   for (int v = 0; v < n; ++v) topo.ring_offsets[v + 1] = topo.ring_offsets[v] + degree[v];
   topo.ring.resize(topo.ring_offsets[n]);
-  std::vector<int> fill(topo.ring_offsets.begin(), topo.ring_offsets.end() - 1);
+  fill.assign(topo.ring_offsets.begin(), topo.ring_offsets.end() - 1);
   for (const auto& [a, b] : unique_edges) {
     topo.ring[fill[a]++] = b;
     topo.ring[fill[b]++] = a;

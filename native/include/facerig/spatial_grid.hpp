@@ -11,7 +11,7 @@ namespace facerig {
 class SpatialGrid {
  public:
   // points: the set (copied); cell: edge length of a grid cell. The cell is
-  // enlarged if needed so the grid has at most ~4 cells per point (a flat
+  // enlarged if needed so the grid has at most ~32 cells per point (a flat
   // array: lookups are an index computation, not a hash).
   SpatialGrid(std::vector<Vec3> points, double cell);
 
