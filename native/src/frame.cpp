@@ -10,6 +10,8 @@
 namespace facerig {
 namespace {
 
+constexpr double kMinNoseProminence = 0.05;
+
 std::vector<int> skin_vertices(const Topology& topo, const std::vector<char>& skin) {
   std::vector<int> out;
   for (int v = 0; v < topo.vertex_count(); ++v)
@@ -190,7 +192,11 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     const double coarse_t = best_t;
     for (int k = -3; k <= 3; ++k)
       if (k != 0) consider(coarse_t + k * M_PI / 72);
-    if (best.score <= 0) throw InputError("no nose found: the mesh does not look like a face");
+    f.nose_prominence = best.score / rms;
+    // A real nose stands out by 0.1-0.2 of the head's radius; a ball or a
+    // smooth blob by a few hundredths at most.
+    if (f.nose_prominence < kMinNoseProminence)
+      throw InputError("no nose found: the mesh does not look like a face");
     near_nose = best.tip;
     nose_reach = 0.15 * rms;
     const Vec3 axis_n = options.up_hint ? f.up : plane.normal;

@@ -99,17 +99,16 @@ std::string expect_refused_or_well_formed(const Mesh& m) {
   }
 }
 
-TEST(BadInput, DenseCubeIsRefusedOrAnsweredButNeverCrashes) {
+TEST(BadInput, DenseCubeIsRefusedAsNotAFace) {
   // A cube of 6 x 16 x 16 quads: plenty of vertices, perfectly symmetric,
-  // nothing like a face. Today the detector returns (it takes an edge for
-  // the nose); refusing it with a reason would pass too.
+  // nothing like a face: nothing stands out like a nose.
   const std::string why = expect_refused_or_well_formed(cube(1.0, 16));
-  RecordProperty("outcome", why.empty() ? "returned" : why);
+  EXPECT_NE(why.find("not look like a face"), std::string::npos) << (why.empty() ? "returned" : why);
 }
 
-TEST(BadInput, SphereIsRefusedOrAnsweredButNeverCrashes) {
+TEST(BadInput, SphereIsRefusedAsNotAFace) {
   const std::string why = expect_refused_or_well_formed(icosphere(1.0, 4));
-  RecordProperty("outcome", why.empty() ? "returned" : why);
+  EXPECT_NE(why.find("not look like a face"), std::string::npos) << (why.empty() ? "returned" : why);
 }
 
 TEST(BadInput, FlatGridHasNoNose) {

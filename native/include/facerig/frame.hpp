@@ -23,6 +23,7 @@ struct HeadFrame {
   double width = 0;            // head width (ear to ear) at the nose tip's height: the unit of the search
   double height = 0, depth = 0; // skin extents along up and front
   double symmetry_error = 0;                // mirror misfit / RMS radius (0 = perfectly symmetric)
+  double nose_prominence = 0;               // how far the nose stands out / RMS radius (a sphere: ~0.01)
   std::string up_from, front_from;          // "hint" or "detected"
 
   // Coordinates of p in the frame: (left, up, front) offsets from the nose tip.
