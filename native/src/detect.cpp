@@ -37,6 +37,24 @@ double face_lean(const Landmarks& l, const HeadFrame& f) {
   return std::atan2(-v.dot(f.front), v.dot(f.up));
 }
 
+// A head whose eyes and mouth were all missed, or found as single points or
+// out of all proportion, is not a face (a cube's corner can pass for a
+// nose). Missing one of them is a detection failure the user can mend by
+// hand, so it is not refused.
+void refuse_non_face(const Landmarks& l, const HeadFrame& f) {
+  auto distance = [&](Landmark a, Landmark b) { return (l[a].position - l[b].position).norm(); };
+  auto spans = [&](Landmark a, Landmark b) { return l[a].found && l[b].found && distance(a, b) > 0.05 * f.width; };
+  // "Five eyes": the gap between the eyes is about one eye wide, a third of
+  // the outer corners' distance; half as wide again is still a face.
+  const bool eyes = spans(Landmark::eye_inner_L, Landmark::eye_outer_L) &&
+                    spans(Landmark::eye_inner_R, Landmark::eye_outer_R) &&
+                    distance(Landmark::eye_inner_L, Landmark::eye_inner_R) <
+                        0.65 * distance(Landmark::eye_outer_L, Landmark::eye_outer_R);
+  const bool mouth = spans(Landmark::mouth_corner_L, Landmark::mouth_corner_R);
+  if (!eyes && !mouth)
+    throw InputError("the mesh does not look like a face: neither eye openings nor a mouth were found");
+}
+
 }  // namespace
 
 std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
@@ -108,6 +126,7 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options) {
     d.landmarks = find_geometric_landmarks(mesh, d.analysis, options.geometric, &d.traces);
     d.timings_ms.emplace_back("levelled search", clock.lap());
   }
+  refuse_non_face(d.landmarks, d.analysis.frame);
   d.timings_ms.emplace_back("total", total.lap());
   return d;
 }
