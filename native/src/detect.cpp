@@ -10,6 +10,12 @@
 namespace facerig {
 namespace {
 
+// Front depth buffer: cells across the head's width (250 resolves the lids;
+// 160 already costs accuracy), and how far behind the seen surface (in head
+// widths) a vertex still counts as seen, so vertices on steep flanks (the
+// nose's sides) do.
+constexpr double kBufferCells = 250.0, kSeenTolerance = 0.008;
+
 class Stopwatch {
  public:
   double lap() {
@@ -59,18 +65,16 @@ void refuse_non_face(const Landmarks& l, const HeadFrame& f) {
 
 std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                                      const HeadFrame& frame) {
-  // A 1/250-width buffer resolves the lids (1/160 costs accuracy); the tolerance lets vertices on
-  // steep flanks (nose sides) count as seen. The skin and the closed parts
-  // (eyeballs, teeth) occlude: they hide the sockets behind them. Open parts
+  // The skin and the closed parts (eyeballs, teeth) occlude: they hide the sockets behind them. Open parts
   // (lashes, the thin shells some heads lay over the eyes) would hide the lids.
-  const double pixel = frame.width / 250.0;
+  const double pixel = frame.width / kBufferCells;
   // Nothing behind the face can hide it: the back of the head is skipped.
   std::vector<char> occluders = skin;
   const std::vector<char> closed = closed_parts(topo);
   for (size_t v = 0; v < occluders.size(); ++v)
     occluders[v] = (occluders[v] || closed[topo.part[v]]) &&
                    frame.local(mesh.vertices.row(static_cast<Eigen::Index>(v)).transpose()).z() > -0.5 * frame.width;
-  std::vector<char> seen = visible_along(mesh, frame.front, frame.up, pixel, 2.0 * pixel, &occluders);
+  std::vector<char> seen = visible_along(mesh, frame.front, frame.up, pixel, kSeenTolerance * frame.width, &occluders);
   for (size_t v = 0; v < seen.size(); ++v) seen[v] = seen[v] && skin[v];
   return seen;
 }

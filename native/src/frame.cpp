@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "facerig/spatial_grid.hpp"
 #include "facerig/surface_samples.hpp"
 #include "facerig/symmetry.hpp"
 
@@ -37,7 +38,8 @@ struct Protrusion {
 // falls away least. A nose falls away in every direction by a centimetre or
 // more; the round back of the skull by millimetres; a rim (an open neck, the
 // edge of a face mask) has sectors with no surface at all and is rejected.
-Protrusion protrusion(const std::vector<Vec3>& pts, const Vec3& d, const MirrorPlane& plane, double rms) {
+Protrusion protrusion(const std::vector<Vec3>& pts, const SpatialGrid& grid, const Vec3& d, const MirrorPlane& plane,
+                      double rms) {
   Protrusion best;
   double top = -1e300;
   for (const Vec3& p : pts) {
@@ -48,14 +50,16 @@ Protrusion protrusion(const std::vector<Vec3>& pts, const Vec3& d, const MirrorP
   const Vec3 a = d.unitOrthogonal(), b = d.cross(a);
   constexpr int kSectors = 8;
   std::vector<double> deficits[kSectors];
-  for (const Vec3& p : pts) {
-    const Vec3 q = p - best.tip;
+  std::vector<int> near;
+  grid.within(best.tip, 0.35 * rms, near);
+  for (int i : near) {
+    const Vec3 q = grid.point(i) - best.tip;
     const double along = q.dot(d);
     const Vec3 side = q - along * d;
     const double lateral = side.norm();
-    // Only the surface around the tip: the far side of the head also lies
-    // at this lateral distance.
-    if (lateral < 0.08 * rms || lateral > 0.2 * rms || q.norm() > 0.35 * rms) continue;
+    // Only the surface around the tip (the far side of the head also lies
+    // at this lateral distance).
+    if (lateral < 0.08 * rms || lateral > 0.2 * rms) continue;
     const double angle = std::atan2(side.dot(b), side.dot(a)) + M_PI;
     deficits[std::min(kSectors - 1, static_cast<int>(angle / (2 * M_PI) * kSectors))].push_back(-along);
   }
@@ -180,12 +184,13 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     // Directions in the mirror plane (or perpendicular to the given up).
     const Vec3 axis = options.up_hint ? f.up : plane.normal;
     const Vec3 a = axis.unitOrthogonal(), b = axis.cross(a);
+    const SpatialGrid near_tip(pts, 0.35 * rms);
     // Every 10 degrees, then every 2.5 degrees around the best.
     Protrusion best;
     double best_t = 0;
     auto consider = [&](double t) {
       const Vec3 d = std::cos(t) * a + std::sin(t) * b;
-      const Protrusion p = protrusion(pts, d, plane, rms);
+      const Protrusion p = protrusion(pts, near_tip, d, plane, rms);
       if (p.score > best.score) { best = p; best_t = t; f.front = d; }
     };
     for (int k = 0; k < 36; ++k) consider(2 * M_PI * k / 36);
