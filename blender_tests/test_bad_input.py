@@ -18,6 +18,12 @@ class BadInputTest(unittest.TestCase):
         self.assertNotIn("Traceback", message)
         self.assertTrue(any(w in message.lower() for w in words), "%r mentions none of %s" % (message, words))
 
+    def assert_refused(self, obj, *words):
+        """api.detect_landmarks(obj) raises FaceRigError saying one of `words`."""
+        with self.assertRaises(FaceRigError) as caught:
+            api.detect_landmarks(obj)
+        self.assert_clear_message(str(caught.exception), *words)
+
     def test_cube_is_not_a_face(self):
         bpy.ops.mesh.primitive_cube_add()
         cube = bpy.context.active_object
@@ -32,25 +38,19 @@ class BadInputTest(unittest.TestCase):
     def test_empty_mesh(self):
         obj = bpy.data.objects.new("Nothing", bpy.data.meshes.new("Nothing"))
         bpy.context.scene.collection.objects.link(obj)
-        with self.assertRaises(FaceRigError) as caught:
-            api.detect_landmarks(obj)
-        self.assert_clear_message(str(caught.exception), "empty", "no vertices")
+        self.assert_refused(obj, "empty", "no vertices")
 
     def test_loose_vertices_only(self):
         mesh = bpy.data.meshes.new("Dots")
         mesh.from_pydata([(0, 0, 0), (1, 0, 0), (0, 1, 0)], [], [])
         obj = bpy.data.objects.new("Dots", mesh)
         bpy.context.scene.collection.objects.link(obj)
-        with self.assertRaises(FaceRigError) as caught:
-            api.detect_landmarks(obj)
-        self.assert_clear_message(str(caught.exception), "no faces")
+        self.assert_refused(obj, "no faces")
 
     def test_not_a_mesh(self):
         obj = bpy.data.objects.new("JustAnEmpty", None)
         bpy.context.scene.collection.objects.link(obj)
-        with self.assertRaises(FaceRigError) as caught:
-            api.detect_landmarks(obj)
-        self.assert_clear_message(str(caught.exception), "not a mesh")
+        self.assert_refused(obj, "not a mesh")
 
     def test_bad_hint(self):
         bpy.ops.mesh.primitive_cube_add()
