@@ -35,11 +35,14 @@ struct HeadFrame {
 // tongue and lashes are usually separate parts and so are left out.
 std::vector<char> largest_part_mask(const Mesh& mesh, const Topology& topo);
 
-// Up from the mirror plane of the skin (roll and yaw), front as the direction
-// in that plane along which the nose protrudes most, up's sign from the shape
-// of the head (the cranium is wider than the jaw) with the usual +Y / +Z up
-// conventions as a weak prior. Hints replace what they name. Throws
-// InputError when the skin is too small to have a frame.
+// Left is the normal of the skin's mirror plane (fixing roll and yaw). The
+// nose is the point that stands out most along some direction in that plane;
+// front is then the mean normal of the face around it (steadier than the
+// nose's own axis), up's sign comes from the shape of the head (the cranium
+// is wider than the jaw) with the usual +Y / +Z up conventions as a weak
+// prior, and the nose tip is the most forward vertex near the nose. Hints
+// replace what they name. Throws InputError when the skin is too small to
+// have a frame or nothing stands out like a nose (a ball, a cube).
 HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                        const FrameOptions& options);
 
