@@ -68,12 +68,16 @@ std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, con
   // The skin and the closed parts (eyeballs, teeth) occlude: they hide the sockets behind them. Open parts
   // (lashes, the thin shells some heads lay over the eyes) would hide the lids.
   const double pixel = frame.width / kBufferCells;
-  // Nothing behind the face can hide it: the back of the head is skipped.
+  // Only the face is searched from the front, so only what lies in front of
+  // it can matter: the back of the head, the ears and the neck are skipped
+  // (and never count as seen).
   std::vector<char> occluders = skin;
   const std::vector<char> closed = closed_parts(topo);
-  for (size_t v = 0; v < occluders.size(); ++v)
-    occluders[v] = (occluders[v] || closed[topo.part[v]]) &&
-                   frame.local(mesh.vertices.row(static_cast<Eigen::Index>(v)).transpose()).z() > -0.5 * frame.width;
+  for (size_t v = 0; v < occluders.size(); ++v) {
+    const Vec3 l = frame.local(mesh.vertices.row(static_cast<Eigen::Index>(v)).transpose()) / frame.width;
+    const bool face = l.z() > -0.5 && std::abs(l.x()) < 0.4 && l.y() > -0.45 && l.y() < 0.45;
+    occluders[v] = (occluders[v] || closed[topo.part[v]]) && face;
+  }
   std::vector<char> seen = visible_along(mesh, frame.front, frame.up, pixel, kSeenTolerance * frame.width, &occluders);
   for (size_t v = 0; v < seen.size(); ++v) seen[v] = seen[v] && skin[v];
   return seen;
