@@ -89,7 +89,7 @@ MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, Mirror
     Vec3 c = Vec3::Zero();
     for (const Vec3& p : pts) c += p;
     c /= double(pts.size());
-    const bool settled = n.dot(m.normal) > 1 - 1e-8;
+    const bool settled = n.dot(m.normal) > 1 - 1e-7;  // within 0.03 degrees
     m.normal = n;
     m.point = 0.5 * (c + A * c + t);
     if (settled) break;
