@@ -122,7 +122,8 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options) {
   Stopwatch clock;
   d.landmarks = find_geometric_landmarks(mesh, d.analysis, options.geometric, &d.traces);
   d.timings_ms.emplace_back("search", clock.lap());
-  const bool hinted = options.frame.up_hint && options.frame.front_hint;
+  // A hinted axis is the caller's: levelling would turn it.
+  const bool hinted = options.frame.up_hint || options.frame.front_hint;
   const double lean = face_lean(d.landmarks, d.analysis.frame);
   const double pitch = lean - options.geometric.face_lean_degrees * M_PI / 180.0;
   // A larger correction than the frame can be off by means the first pass
