@@ -65,8 +65,9 @@ void refuse_non_face(const Landmarks& l, const HeadFrame& f) {
 
 std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                                      const HeadFrame& frame) {
-  // The skin and the closed parts (eyeballs, teeth) occlude: they hide the sockets behind them. Open parts
-  // (lashes, the thin shells some heads lay over the eyes) would hide the lids.
+  // The skin and the closed parts (eyeballs, teeth) occlude: they hide the
+  // sockets behind them. Open parts (lashes, the thin shells some heads lay
+  // over the eyes) would hide the lids.
   const double pixel = frame.width / kBufferCells;
   // Only the face is searched from the front, so only what lies in front of
   // it can matter: the back of the head, the ears and the neck are skipped

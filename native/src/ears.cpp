@@ -139,8 +139,9 @@ void find_ears(const SearchContext& ctx, Landmarks& out) {
     const GrownRegion patch = grow_region(ctx.mesh, ctx.analysis.topology, region.vertices[top], radius, &raised);
     std::vector<char> in_ear(raised.size(), 0);
     for (int v : patch.vertices) in_ear[v] = 1;
-    std::vector<int> ear, skull;
-    for (int v : region.vertices) (in_ear[v] ? ear : skull).push_back(v);
+    std::vector<int> ear;
+    for (int v : region.vertices)
+      if (in_ear[v]) ear.push_back(v);
     double lo = 1e300, hi = -1e300;
     for (int v : ear) {
       lo = std::min(lo, ctx.local(v).y());
@@ -150,7 +151,7 @@ void find_ears(const SearchContext& ctx, Landmarks& out) {
       out[root] = out[hinge] = missing("no ear stands out at the side of the head");
       continue;
     }
-    trace(ctx, side > 0 ? "ear_L" : "ear_R", region, ear, skull);
+    trace(ctx, side > 0 ? "ear_L" : "ear_R", region, ear, ear);
     // Seen from the side, the ear's outline (convex hull: it spans the deep
     // concha too) has the root on its front edge at mid-height and the hinge
     // at its lower front end, where the lobe meets the cheek.

@@ -204,9 +204,8 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
       throw InputError("no nose found: the mesh does not look like a face");
     near_nose = best.tip;
     nose_reach = 0.15 * rms;
-    const Vec3 axis_n = options.up_hint ? f.up : plane.normal;
     Vec3 look = mean_normal(mesh, skin, best.tip, 0.5 * rms);
-    look -= look.dot(axis_n) * axis_n;
+    look -= look.dot(axis) * axis;
     if (look.norm() > 0 && look.normalized().dot(f.front) > 0.5) f.front = look.normalized();
     f.front_from = "detected";
   }

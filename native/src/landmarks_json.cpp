@@ -29,7 +29,8 @@ std::string detection_to_json(const Detection& d, const std::string& mesh_name, 
   const HeadFrame& f = d.analysis.frame;
   j["frame"] = {{"left", vec(f.left)}, {"up", vec(f.up)}, {"front", vec(f.front)}, {"nose_tip", vec(f.nose)},
                 {"width", f.width}, {"height", f.height}, {"depth", f.depth},
-                {"symmetry_error", f.symmetry_error}, {"nose_prominence", f.nose_prominence}, {"up_from", f.up_from}, {"front_from", f.front_from}};
+                {"symmetry_error", f.symmetry_error}, {"nose_prominence", f.nose_prominence},
+                {"up_from", f.up_from}, {"front_from", f.front_from}};
   auto& t = j["timings_ms"];
   for (const auto& [stage, ms] : d.timings_ms) t[stage] = ms;
   return j.dump(1);

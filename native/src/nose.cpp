@@ -37,12 +37,11 @@ void find_nose(const SearchContext& ctx, Landmarks& out) {
     int alare = widest;
     for (int v : s.region.vertices) {
       const Vec3 l = ctx.local(v);
-      if (!front[v] || side * (l.x() - g.x()) > 0 || std::hypot(l.x() - g.x(), l.y() - g.y()) > o.nose_wing_rim * ctx.unit())
-        continue;
+      const bool medial = side * (l.x() - g.x()) <= 0;
+      if (!front[v] || !medial || std::hypot(l.x() - g.x(), l.y() - g.y()) > o.nose_wing_rim * ctx.unit()) continue;
       if (l.z() > ctx.local(alare).z()) alare = v;
     }
-    widest = alare;
-    out[wing] = point_at(ctx.mesh, widest, double(c.members.size()) / double(s.candidates.size()));
+    out[wing] = point_at(ctx.mesh, alare, double(c.members.size()) / double(s.candidates.size()));
   }
 }
 

@@ -50,6 +50,9 @@ std::vector<Vec3> hemisphere(int n) {
 MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, MirrorPlane m, double cap) {
   std::vector<double> dist;
   std::vector<std::pair<Vec3, Vec3>> pairs;  // (reflected point, its match)
+  Vec3 c = Vec3::Zero();
+  for (const Vec3& p : pts) c += p;
+  c /= double(pts.size());
   for (int iter = 0; iter < 10; ++iter) {
     pairs.clear();
     dist.clear();
@@ -86,9 +89,6 @@ MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, Mirror
     Vec3 n = flip.matrixV().col(2);
     if (n.dot(m.normal) < 0) n = -n;
     // A point on the plane: half way from the centroid c to its image A c + t.
-    Vec3 c = Vec3::Zero();
-    for (const Vec3& p : pts) c += p;
-    c /= double(pts.size());
     const bool settled = n.dot(m.normal) > 1 - 1e-7;  // within 0.03 degrees
     m.normal = n;
     m.point = 0.5 * (c + A * c + t);
@@ -165,8 +165,7 @@ MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
   narrow(2, fine, fine_cap, 1000);
   std::sort(stage.begin(), stage.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   best = stage.front().second;
-  const double best_error = stage.front().first;
-  best.error = best_error / rms;
+  best.error = stage.front().first / rms;
   return best;
 }
 

@@ -58,9 +58,10 @@ struct GeometricOptions {
   double ear_min_length = 0.12;  // an ear is at least this tall
   double hinge_forward = 0.03;   // jaw hinge: this far in front of the ear's front edge,
   double hinge_drop = 0.03;      // and this far below the ear's lowest point
-  // A vertex is a candidate when its normal changes faster than this
-  // fraction of the region's vertices (paper: normal difference above a
-  // threshold; a quantile adapts it to every mesh's resolution and noise).
+  // The candidates are the fastest-folding vertices covering the share
+  // 1 - candidate_quantile of the region's seen area (paper: normal
+  // difference above a threshold; a share adapts it to every mesh's
+  // resolution, density and noise).
   double candidate_quantile = 0.8;
   // The paper's second test: keep a candidate only where the sign of the
   // Gaussian curvature changes within its one-ring (1 = on, 0 = off), with
