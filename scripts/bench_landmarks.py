@@ -5,7 +5,7 @@ Usage:
   bench_landmarks.py [--facerig build/bin/facerig] [--shared ../shared]
                      [--out out/bench] [--ict-count 20] [--seed 1000]
                      [--names geometric|texture|all] [--timeout 300]
-                     [--build-only]
+                     [--no-texture-variants] [--build-only]
 
 The set (built into --out, cached: files that exist are not rebuilt):
   ict/          --ict-count random ICT FaceKit identities from
@@ -21,11 +21,24 @@ The set (built into --out, cached: files that exist are not rebuilt):
                 OBJ's v/vn lines change; the MTL is rewritten beside it with
                 texture paths that resolve; the reference landmarks move the
                 same way and carry "head_axes" (see landmark_eval.py).
+                And for each textured head above (ICT and Lee Perry-Smith;
+                not MediaPipe, whose texture is a UV check pattern):
+                <head>__relit (every texture image times a smooth random
+                colour light: clearly warm or cold per-channel gains, overall
+                brightness 0.6-1.3, a random linear ramp of up to +-25 %
+                across the image and a low-frequency ripple) and
+                <head>__noisy (a slight blur, a small brightness change and
+                Gaussian noise of sigma 8-14 of 255). Geometry and reference
+                landmarks are the head's own; the new images are PNGs beside
+                the OBJ, its MTL names them, and <head>__<kind>.variant.json
+                records the recipe. Decoding needs the built module
+                (build/python); without it they are left out with a note, as
+                with --no-texture-variants.
 Each head is run through `facerig detect MESH -o PRED` (no hints), predictions
 go to --out/pred/, and ONE table is printed: per landmark the mean and max
 NME over all heads, the mean bounding-box measure, the missing count and the
-mean NME per group (ict, ict-face-only, lps, mediapipe, transformed), then a
-summary. Full per-head results: --out/results.json.
+mean NME per group (ict, ict-face-only, lps, mediapipe, transformed,
+texture-variant), then a summary. Full per-head results: --out/results.json.
 
 Defaults are relative to the repository root; paths you give, to the current
 folder. No ../shared: prints "skipped: ../shared not found" and exits 0.
@@ -36,6 +49,7 @@ import argparse
 import json
 import math
 import os
+import re
 import statistics
 import subprocess
 import sys
@@ -49,7 +63,9 @@ sys.path.insert(0, HERE)
 import landmark_eval as le  # noqa: E402
 
 REPO = os.path.dirname(HERE)
-GROUPS = ('ict', 'ict-face-only', 'lps', 'mediapipe', 'transformed')
+GROUPS = ('ict', 'ict-face-only', 'lps', 'mediapipe', 'transformed', 'texture-variant')
+TEXTURED_GROUPS = ('ict', 'ict-face-only', 'lps')   # MediaPipe's texture is a UV check pattern
+TEXTURE_KINDS = ('relit', 'noisy')
 SCAN_HEADS = (  # (name, group, path inside shared/data)
     ('lee_perry_smith', 'lps', 'lee_perry_smith/lee_perry_smith.obj'),
     ('canonical_face_model', 'mediapipe', 'mediapipe_canonical/canonical_face_model.obj'))
@@ -69,6 +85,8 @@ def parse_args(argv):
     ap.add_argument('--names', choices=sorted(le.NAME_SETS), default='geometric',
                     help='landmarks to score (default: the 13 geometric ones)')
     ap.add_argument('--timeout', type=float, default=300, help='seconds per detection')
+    ap.add_argument('--no-texture-variants', action='store_true',
+                    help='leave out the relit and noisy texture variants')
     ap.add_argument('--build-only', action='store_true', help='build the set, run nothing')
     a = ap.parse_args(argv)
     if a.seed < 1:
@@ -157,8 +175,201 @@ def make_variant(head, suffix, matrix, offset, out_dir):
             'source': head['name'], 'variant': suffix, 'mesh': mesh, 'ref': ref}
 
 
-def build_set(shared, out_dir, ict_count, seed):
-    """Build (or reuse) the whole benchmark set. Returns the list of head dicts."""
+# ---------------------------------------------------------------- texture variants
+
+def texture_tools():
+    """(read_obj, write_png) for the texture variants: the built module's
+    OBJ + image reader and plot_search.py's PNG writer. Raises RuntimeError
+    saying why when the module is missing or cannot decode images."""
+    module_dir = os.path.join(REPO, 'build', 'python')
+    if module_dir not in sys.path:
+        sys.path.insert(0, module_dir)
+    try:
+        import facerig_native
+        from plot_search import write_png
+    except ImportError as e:
+        raise RuntimeError('the built module cannot be imported (%s)' % e)
+    if 'load_images' not in (facerig_native.read_obj.__doc__ or ''):
+        raise RuntimeError('facerig_native.read_obj has no load_images')
+    return facerig_native.read_obj, write_png
+
+
+def texture_recipe(head, kind, seed):
+    """One texture variant's random values, as a JSON-able dict, and the
+    generator its noise is drawn from afterwards. Both come from (seed, head
+    name, kind), so a head always gets the same variant whatever the order."""
+    rng = np.random.default_rng([seed, zlib.crc32(head['name'].encode()), zlib.crc32(kind.encode())])
+    if kind == 'relit':
+        tint = float(rng.choice([-1.0, 1.0]) * rng.uniform(0.12, 0.25))   # > 0 warm, < 0 cold
+        waves = []
+        for _ in range(3):   # the low-frequency part: 0.5-1.5 cycles per image each
+            angle, cycles = rng.uniform(0, 2 * math.pi), rng.uniform(0.5, 1.5)
+            waves.append([float(cycles * math.cos(angle)), float(cycles * math.sin(angle)),
+                          float(rng.uniform(0, 2 * math.pi)), float(rng.uniform(0.02, 0.05))])
+        recipe = {'kind': kind, 'gains': [1 + tint, 1 + tint * float(rng.uniform(-0.4, 0.4)), 1 - tint],
+                  'brightness': float(rng.uniform(0.6, 1.3)),
+                  'ramp_angle': float(rng.uniform(0, 2 * math.pi)),
+                  'ramp': float(rng.choice([-1.0, 1.0]) * rng.uniform(0.1, 0.25)), 'waves': waves}
+    else:
+        recipe = {'kind': kind, 'blur': 'binomial 3x3', 'brightness': float(rng.uniform(0.9, 1.1)),
+                  'sigma': float(rng.uniform(8, 14))}
+    return recipe, rng
+
+
+def relight(image, recipe):
+    """(H, W, 3) 0-1 image -> the same times the recipe's light: channel gains
+    and brightness, a linear ramp across the image (-ramp at one side, +ramp
+    at the other) and a few long sine waves."""
+    h, w, _ = image.shape
+    y, x = np.mgrid[0:h, 0:w]
+    x, y = (x + 0.5) / w, (y + 0.5) / h
+    d = math.cos(recipe['ramp_angle']) * x + math.sin(recipe['ramp_angle']) * y
+    d = 2 * (d - d.min()) / max(float(d.max() - d.min()), 1e-12) - 1
+    light = 1 + recipe['ramp'] * d
+    for fx, fy, phase, amp in recipe['waves']:
+        light += amp * np.sin(2 * math.pi * (fx * x + fy * y) + phase)
+    return image * (recipe['brightness'] * np.asarray(recipe['gains']))[None, None, :] * light[..., None]
+
+
+def add_noise(image, recipe, rng):
+    """(H, W, 3) 0-1 image -> blurred (binomial 3x3), brightness changed,
+    plus Gaussian noise of the recipe's sigma (in 1/255)."""
+    pad = np.pad(image, ((1, 1), (1, 1), (0, 0)), mode='edge')
+    blurred = (pad[:-2] + 2 * pad[1:-1] + pad[2:]) / 4
+    blurred = (blurred[:, :-2] + 2 * blurred[:, 1:-1] + blurred[:, 2:]) / 4
+    return blurred * recipe['brightness'] + rng.normal(0, recipe['sigma'] / 255, image.shape)
+
+
+def alter_image(image, recipe, rng):
+    """Decoded image (0-1 floats) -> the variant's image as uint8."""
+    image = np.asarray(image, float)
+    out = relight(image, recipe) if recipe['kind'] == 'relit' else add_noise(image, recipe, rng)
+    return np.clip(np.rint(out * 255), 0, 255).astype(np.uint8)
+
+
+def texture_variant_is_cached(mesh, ref, recipe_path, source, recipe):
+    """True when the variant's files exist and were made from this head with this recipe."""
+    if not all(os.path.isfile(p) for p in (mesh, ref, recipe_path)):
+        return False
+    try:
+        with open(recipe_path) as f:
+            done = json.load(f)
+    except (OSError, ValueError):
+        return False
+    folder = os.path.dirname(mesh)
+    return (done.get('source') == source and done.get('recipe') == recipe
+            and all(os.path.isfile(os.path.join(folder, p)) for p in done.get('images', {})))
+
+
+def image_file_names(name, head_name, texture_path, image, taken):
+    """One source texture of head `head_name` and its decoded image -> (the
+    name the variant `name`'s MTL gives it, {file name: image}), e.g.
+    ict_4000_0_face.png -> ict_4000_0__relit_face.png; UDIM tiles become
+    NAME.<udim>.png. Names in `taken` are avoided."""
+    stem = os.path.splitext(os.path.basename(texture_path))[0]
+    if isinstance(image, dict):   # drop the tile mark: "<UDIM>" or a tile number
+        stem = re.sub(r'[._-]?(<UDIM>|1[0-9]{3})(?=$|[._-])', '', stem) or 'tile'
+    if stem.startswith(head_name):
+        stem = stem[len(head_name):].lstrip('_.-') or stem
+    stem = '%s_%s' % (name, stem)
+    while stem in taken:
+        stem += '_%d' % len(taken)
+    taken.add(stem)
+    if isinstance(image, dict):
+        return stem + '.<UDIM>.png', {'%s.%d.png' % (stem, udim): tile for udim, tile in image.items()}
+    return stem + '.png', {stem + '.png': image}
+
+
+def relink_textures(mtl, src_dir, renamed):
+    """Point the map_Kd lines of `mtl` at the new images: `renamed` maps
+    the real path of a source texture to its new name beside the MTL. A
+    path is looked up from the MTL's folder and from the source head's."""
+    dst_dir = os.path.dirname(os.path.abspath(mtl))
+    with open(mtl) as f:
+        lines = f.read().splitlines()
+    for i, line in enumerate(lines):
+        tokens = line.split()
+        if len(tokens) >= 2 and tokens[0].lower() == 'map_kd':
+            for folder in (dst_dir, src_dir):
+                new = renamed.get(os.path.realpath(os.path.join(folder, tokens[-1])))
+                if new:
+                    lines[i] = ' '.join(tokens[:-1] + [new])
+                    break
+    with open(mtl, 'w') as f:
+        f.write('\n'.join(lines) + '\n')
+
+
+def make_texture_variant(head, kind, seed, out_dir, tools):
+    """Write one texture variant of `head` (same geometry, altered images)
+    into out_dir unless it is cached. `tools` is a function returning
+    texture_tools() (called only when something must be decoded). Returns
+    the variant's head dict, or None (with a printed note) when the head has
+    no image to alter."""
+    name = '%s__%s' % (head['name'], kind)
+    mesh = os.path.join(out_dir, name + '.obj')
+    ref, recipe_path = ref_path_of(mesh), os.path.join(out_dir, name + '.variant.json')
+    source = os.path.abspath(head['mesh'])
+    recipe, rng = texture_recipe(head, kind, seed)
+    result = {'name': name, 'group': 'texture-variant', 'base_group': head['group'],
+              'source': head['name'], 'variant': kind, 'mesh': mesh, 'ref': ref}
+    if texture_variant_is_cached(mesh, ref, recipe_path, source, recipe):
+        return result
+    read_obj, write_png = tools()
+    m = read_obj(head['mesh'], load_images=True)
+    renamed, written, taken = {}, {}, set()
+    for texture_path, image in zip(m['material_textures'], m['images']):
+        key = os.path.realpath(texture_path)
+        if image is None or key in renamed:
+            continue
+        renamed[key], files = image_file_names(name, head['name'], texture_path, image, taken)
+        for file_name, pixels in files.items():
+            write_png(os.path.join(out_dir, file_name), alter_image(pixels, recipe, rng))
+            written[file_name] = os.path.abspath(texture_path)
+    for problem in m.get('image_problems', []):
+        print('note: %s: %s' % (head['name'], problem), file=sys.stderr)
+    if not written:
+        print('note: %s has no texture image; no %s variant' % (head['name'], kind), file=sys.stderr)
+        return None
+    src_dir = os.path.dirname(source)
+    for mtl in le.transform_obj(head['mesh'], mesh, np.eye(3), np.zeros(3)):
+        relink_textures(mtl, src_dir, renamed)
+    doc = dict(le.load_landmark_doc(head['ref']), mesh=os.path.basename(mesh))
+    with open(ref, 'w') as f:
+        json.dump(doc, f, indent=1)
+    with open(recipe_path, 'w') as f:   # last: its presence says the rest is complete
+        json.dump({'source': source, 'recipe': recipe, 'images': written}, f, indent=1)
+    return result
+
+
+def texture_variants(heads, seed, out_dir):
+    """The relit and noisy variants of every textured head (see the module
+    docstring). Without the built module only the cached ones are kept, and
+    a note says why the rest are left out."""
+    loaded = []
+
+    def tools():
+        if not loaded:
+            loaded.append(texture_tools())
+        return loaded[0]
+    variants = []
+    for head in heads:
+        if head['group'] not in TEXTURED_GROUPS:
+            continue
+        for kind in TEXTURE_KINDS:
+            try:
+                variant = make_texture_variant(head, kind, seed, out_dir, tools)
+            except RuntimeError as e:
+                print('note: texture variants left out: %s' % e, file=sys.stderr)
+                return variants
+            if variant:
+                variants.append(variant)
+    return variants
+
+
+def build_set(shared, out_dir, ict_count, seed, with_textures=True):
+    """Build (or reuse) the whole benchmark set: base heads, their
+    transformed variants and (with_textures) their texture variants.
+    Returns the list of head dicts."""
     heads = base_heads(shared, out_dir, ict_count, seed)
     variants_dir = os.path.join(out_dir, 'variants')
     os.makedirs(variants_dir, exist_ok=True)
@@ -167,6 +378,8 @@ def build_set(shared, out_dir, ict_count, seed):
         verts = le.read_obj_vertices(head['mesh'])
         for suffix, matrix, offset in variant_specs(head, index, verts, seed):
             variants.append(make_variant(head, suffix, matrix, offset, variants_dir))
+    if with_textures:
+        variants += texture_variants(heads, seed, variants_dir)
     return heads + variants
 
 
@@ -287,7 +500,8 @@ def main(argv):
         print('skipped: %s not found' % args.shared_label)
         return 0
     try:
-        heads = build_set(args.shared, args.out, args.ict_count, args.seed)
+        heads = build_set(args.shared, args.out, args.ict_count, args.seed,
+                          with_textures=not args.no_texture_variants)
     except (subprocess.CalledProcessError, OSError, ValueError) as e:
         print('bench_landmarks: cannot build the benchmark set: %s' % e, file=sys.stderr)
         return 2

@@ -2,12 +2,15 @@
 """Picture of the landmark search on one head, for people tuning the detector.
 
 Usage: plot_search.py MESH.obj OUT.png [--ref REF.json] [--view front|left|right] [--size 900]
+                      [--shade fold|colour] [--only FEATURE ...]
 
 An orthographic view in the detected head frame: every vertex coloured by its
-histogram-equalised normal change rate (dark = flat, bright = folding fast),
-then each feature search's region (blue), candidates (yellow) and chosen
-cluster (red), the detected landmarks (green) and, with --ref, the reference
-landmarks (white). Needs numpy and the built module (build/python).
+histogram-equalised normal change rate (dark = flat, bright = folding fast)
+or, with --shade colour, by the colour the texture stage gave it; then each
+feature search's region (blue), candidates (yellow) and chosen cluster (red)
+(only those named with --only, e.g. lips brow_L eye_R), the detected
+landmarks (green) and, with --ref, the reference landmarks (white). Needs
+numpy and the built module (build/python).
 """
 import argparse
 import json
@@ -83,10 +86,13 @@ def main():
     ap.add_argument('--size', type=int, default=900)
     ap.add_argument('--around', help='zoom on this landmark (from --ref, else detected)')
     ap.add_argument('--half', type=float, default=0.6, help='half the view width, in head widths')
+    ap.add_argument('--shade', default='fold', choices=['fold', 'colour'])
+    ap.add_argument('--only', nargs='*', help='draw only these searches')
     a = ap.parse_args()
-    m = facerig_native.read_obj(a.mesh)
+    m = facerig_native.read_obj(a.mesh, load_images=True)
     V, T = m['vertices'], m['triangles']
-    det = facerig_native.detect_landmarks(V, T, traces=True)
+    det = facerig_native.detect_landmarks(V, T, m.get('corner_uvs'), m['triangle_material'], m['images'],
+                                          m.get('vertex_colors'), traces=True, colours=True)
     fields = facerig_native.surface_fields(V, T)
     f = det['frame']
     L, U, F, N = (np.array(f[k]) for k in ('left', 'up', 'front', 'nose_tip'))
@@ -107,9 +113,13 @@ def main():
     order = np.argsort(np.argsort(rate)) / max(len(rate) - 1, 1)
     shade = np.clip(np.abs(fields['normals'] @ axes[2]), 0.2, 1.0)
     colour = np.stack([order * 200 + 30] * 3, 1) * shade[:, None]
+    if a.shade == 'colour':
+        colour = det['vertex_rgb'] * 255 * shade[:, None]
     img, depth = rasterize(px, z, T, colour, a.size)
     eps = 1e-3 * f['width']
     for t in det['traces']:
+        if a.only and t['feature'] not in a.only:
+            continue
         for key, colour in (('region', (40, 60, 200)), ('candidates', (230, 210, 40)), ('chosen', (230, 40, 40))):
             idx = np.asarray(t[key], int)
             splat(img, depth, px[idx], z[idx] + eps, colour, 1)

@@ -9,6 +9,7 @@
 #include "facerig/landmarks.hpp"
 #include "facerig/landmarks_json.hpp"
 #include "facerig/obj_reader.hpp"
+#include "facerig/texture.hpp"
 
 namespace py = pybind11;
 using namespace facerig;
@@ -34,6 +35,45 @@ Mesh mesh_from_arrays(const DoubleArray& vertices, const IntArray& triangles, co
   return m;
 }
 
+// An image from numpy: (H, W, 3 or 4), rows from the top, uint8 0-255 or
+// float 0-1 (alpha is ignored).
+Image image_from_array(const py::array& array) {
+  if (array.ndim() != 3 || (array.shape(2) != 3 && array.shape(2) != 4))
+    throw InputError("an image must be an (H, W, 3) or (H, W, 4) array");
+  const bool bytes = array.dtype().is(py::dtype::of<uint8_t>());
+  const auto values = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
+  Image image;
+  image.height = static_cast<int>(array.shape(0));
+  image.width = static_cast<int>(array.shape(1));
+  const size_t channels = array.shape(2), pixels = static_cast<size_t>(image.width) * image.height;
+  if (pixels == 0) throw InputError("an image must have at least one pixel");
+  image.rgb.resize(pixels * 3);
+  const float* src = values.data();
+  const float scale = bytes ? 1.0f / 255.0f : 1.0f;
+  for (size_t p = 0; p < pixels; ++p)
+    for (size_t c = 0; c < 3; ++c) image.rgb[3 * p + c] = src[channels * p + c] * scale;
+  return image;
+}
+
+// One material's texture: None, an image, or {udim: image} for UDIM tiles.
+Texture texture_from_python(const py::handle& item) {
+  Texture t;
+  if (item.is_none()) return t;
+  if (py::isinstance<py::dict>(item)) {
+    for (const auto& [tile, image] : item.cast<py::dict>())
+      t.tiles.push_back({tile.cast<int>(), image_from_array(py::array::ensure(image))});
+    return t;
+  }
+  t.tiles.push_back({0, image_from_array(py::array::ensure(item))});
+  return t;
+}
+
+py::array_t<float> image_to_array(const Image& image) {
+  py::array_t<float> out({image.height, image.width, 3});
+  std::copy(image.rgb.begin(), image.rgb.end(), out.mutable_data());
+  return out;
+}
+
 std::optional<Vec3> vector_or_none(const std::optional<std::array<double, 3>>& v) {
   if (!v) return std::nullopt;
   return Vec3((*v)[0], (*v)[1], (*v)[2]);
@@ -42,18 +82,36 @@ std::optional<Vec3> vector_or_none(const std::optional<std::array<double, 3>>& v
 py::array_t<int> int_array(const std::vector<int>& v) { return py::array_t<int>(v.size(), v.data()); }
 
 py::dict detect(const DoubleArray& vertices, const IntArray& triangles, const std::optional<DoubleArray>& uvs,
+                const std::optional<IntArray>& triangle_materials, const std::optional<py::list>& images,
+                const std::optional<DoubleArray>& vertex_colors, const std::optional<std::string>& texture_models,
                 const std::optional<std::array<double, 3>>& up, const std::optional<std::array<double, 3>>& front,
-                bool refine_pitch, bool traces, const std::map<std::string, double>& settings) {
-  const Mesh mesh = mesh_from_arrays(vertices, triangles, uvs);
+                bool refine_pitch, bool traces, bool colours, const std::map<std::string, double>& settings) {
+  Mesh mesh = mesh_from_arrays(vertices, triangles, uvs);
+  if (triangle_materials) {
+    if (triangle_materials->ndim() != 1 || triangle_materials->shape(0) != triangles.shape(0))
+      throw InputError("triangle_materials must have one entry per triangle");
+    mesh.triangle_material.assign(triangle_materials->data(), triangle_materials->data() + triangles.shape(0));
+  }
+  if (vertex_colors) {
+    if (vertex_colors->ndim() != 2 || vertex_colors->shape(0) != vertices.shape(0) || vertex_colors->shape(1) < 3)
+      throw InputError("vertex_colors must be an (N, 3) array of RGB 0-1");
+    mesh.vertex_colours.resize(vertex_colors->shape(0), 3);
+    const auto c = vertex_colors->unchecked<2>();
+    for (py::ssize_t i = 0; i < c.shape(0); ++i) mesh.vertex_colours.row(i) << c(i, 0), c(i, 1), c(i, 2);
+  }
+  std::vector<Texture> textures;
+  if (images)
+    for (const auto& item : *images) textures.push_back(texture_from_python(item));
   DetectOptions options;
   options.frame.up_hint = vector_or_none(up);
   options.frame.front_hint = vector_or_none(front);
   options.refine_pitch = refine_pitch;
-  for (const auto& [name, value] : settings) set_geometric_option(options.geometric, name, value);
+  if (texture_models) options.texture_models = texture_models_from_json(*texture_models);
+  for (const auto& [name, value] : settings) set_detect_option(options, name, value);
   Detection d;
   {
     py::gil_scoped_release unlocked;  // Blender's UI keeps drawing meanwhile
-    d = detect_landmarks(mesh, options);
+    d = detect_landmarks(mesh, options, textures);
   }
   py::dict out = py::module_::import("json").attr("loads")(detection_to_json(d, "", ""));
   if (traces) {
@@ -67,6 +125,11 @@ py::dict detect(const DoubleArray& vertices, const IntArray& triangles, const st
       list.append(item);
     }
     out["traces"] = list;
+  }
+  if (colours) {
+    out["vertex_rgb"] = d.colours.rgb;
+    std::vector<int> valid(d.colours.valid.begin(), d.colours.valid.end());
+    out["vertex_rgb_valid"] = int_array(valid);
   }
   return out;
 }
@@ -90,7 +153,7 @@ py::dict surface_fields(const DoubleArray& vertices, const IntArray& triangles) 
   return out;
 }
 
-py::dict read_obj_file(const std::string& path) {
+py::dict read_obj_file(const std::string& path, bool load_images) {
   const Mesh m = read_obj(path);
   py::dict out;
   out["vertices"] = m.vertices;
@@ -100,6 +163,24 @@ py::dict read_obj_file(const std::string& path) {
   py::list textures;
   for (const auto& mat : m.materials) textures.append(mat.texture_path);
   out["material_textures"] = textures;
+  if (m.vertex_colours.rows()) out["vertex_colors"] = m.vertex_colours;
+  if (load_images) {
+    std::vector<std::string> problems;
+    py::list images;
+    for (const Texture& t : load_material_textures(m, &problems)) {
+      if (t.empty()) {
+        images.append(py::none());
+      } else if (t.tiles.size() == 1 && t.tiles[0].udim == 0) {
+        images.append(image_to_array(t.tiles[0].image));
+      } else {
+        py::dict tiles;
+        for (const auto& tile : t.tiles) tiles[py::int_(tile.udim)] = image_to_array(tile.image);
+        images.append(tiles);
+      }
+    }
+    out["images"] = images;
+    out["image_problems"] = problems;
+  }
   return out;
 }
 
@@ -109,25 +190,34 @@ PYBIND11_MODULE(facerig_native, m) {
   m.doc() = "Face auto-rig core: landmark detection on head meshes.";
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   m.def("detect_landmarks", &detect, py::arg("vertices"), py::arg("triangles"), py::arg("uvs") = py::none(),
-        py::arg("up") = py::none(), py::arg("front") = py::none(), py::arg("refine_pitch") = true,
-        py::arg("traces") = false, py::arg("options") = std::map<std::string, double>{},
+        py::arg("triangle_materials") = py::none(), py::arg("images") = py::none(),
+        py::arg("vertex_colors") = py::none(), py::arg("texture_models") = py::none(), py::arg("up") = py::none(),
+        py::arg("front") = py::none(), py::arg("refine_pitch") = true, py::arg("traces") = false,
+        py::arg("colours") = false, py::arg("options") = std::map<std::string, double>{},
         "Find the facial landmarks. vertices (N,3) float, triangles (T,3) int, uvs (3T,2) per corner or None;\n"
-        "up/front: optional axis hints; options: GeometricOptions fields by name (see geometric_options()). Returns the landmark JSON as a dict (see landmarks.md); with\n"
-        "traces=True also what every feature search looked at. Raises InputError on bad input.");
+        "triangle_materials (T,) int and images (one per material: None, an (H,W,3|4) uint8 or 0-1 float array with\n"
+        "rows from the top, or {udim: array}) give the colour, or vertex_colors (N,3) 0-1; texture_models: the JSON\n"
+        "text of train-texture (default: built in). up/front: optional axis hints; options: detection constants by\n"
+        "name (see detect_options()). Returns the landmark JSON as a dict (see landmarks.md); with traces=True also\n"
+        "what every feature search looked at, with colours=True the colour each vertex got. Raises InputError on bad input.");
   m.def("surface_fields", &surface_fields, py::arg("vertices"), py::arg("triangles"),
         "Per-vertex normals, mixed Voronoi area, Gaussian and mean curvature (Meyer 2002), normal change rate,\n"
         "histogram-equalised Gaussian curvature, connected part and boundary flags.");
-  m.def("read_obj", &read_obj_file, py::arg("path"), "Read an OBJ file (OpenMesh) into arrays.");
+  m.def("read_obj", &read_obj_file, py::arg("path"), py::arg("load_images") = false,
+        "Read an OBJ file (OpenMesh) into arrays; load_images=True also decodes the materials' images.");
   m.def("landmark_names", [] {
     std::vector<std::string> names;
     for (int i = 0; i < kLandmarkCount; ++i) names.emplace_back(landmark_name(static_cast<Landmark>(i)));
     return names;
   });
-  m.def("geometric_options", [] {
+  m.def("detect_options", [] {
     std::map<std::string, double> out;
-    const GeometricOptions defaults;
-    for (const auto& [name, member] : geometric_option_fields()) out[name] = defaults.*member;
+    const DetectOptions defaults;
+    for (const auto& [name, member] : geometric_option_fields()) out[name] = defaults.geometric.*member;
+    for (const auto& [name, member] : texture_option_fields()) out[name] = defaults.texture.*member;
     return out;
-  }, "The detector's tunable constants and their defaults (lengths in head widths).");
+  }, "The detector's tunable constants (geometric and texture search) and their defaults (lengths in head widths).");
+  m.def("default_texture_models", [] { return texture_models_to_json(default_texture_models()); },
+        "The built-in lip and brow colour models, as the JSON text train-texture writes.");
   m.attr("__version__") = "0.1.0";
 }

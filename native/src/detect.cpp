@@ -5,6 +5,7 @@
 
 #include "facerig/features.hpp"
 #include "facerig/landmarks.hpp"
+#include "facerig/texture_landmarks.hpp"
 #include "facerig/visibility.hpp"
 
 namespace facerig {
@@ -110,12 +111,10 @@ Landmarks find_geometric_landmarks(const Mesh& mesh, const SurfaceAnalysis& anal
   find_eye_corners(ctx, out);
   find_mouth_corners(ctx, out);
   find_ears(ctx, out);
-  for (int i = kGeometricCount; i < kLandmarkCount; ++i)
-    out.points[i] = missing("texture landmarks are not detected yet");
   return out;
 }
 
-Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options) {
+Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options, const std::vector<Texture>& textures) {
   Detection d;
   Stopwatch total;
   validate(mesh);
@@ -137,6 +136,12 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options) {
     d.timings_ms.emplace_back("levelled search", clock.lap());
   }
   refuse_non_face(d.landmarks, d.analysis.frame);
+  clock.lap();
+  d.colours = vertex_colours(mesh, d.analysis.topology, textures);
+  d.timings_ms.emplace_back("colour", clock.lap());
+  const SearchContext ctx{mesh, d.analysis, options.geometric, &d.traces};
+  find_texture_landmarks(ctx, d.colours, options.texture_models, options.texture, d.landmarks);
+  d.timings_ms.emplace_back("texture", clock.lap());
   d.timings_ms.emplace_back("total", total.lap());
   return d;
 }

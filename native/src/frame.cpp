@@ -72,13 +72,17 @@ Protrusion protrusion(const std::vector<Vec3>& pts, const SpatialGrid& grid, con
   return best;
 }
 
-// Surface width in a thin slab at height h (in the up direction) from the nose tip.
+// Surface width in a thin slab at height h (in the up direction) from the
+// nose tip, counting only what lies less than `behind` behind the tip: a
+// face leaning back tilts the slab, and behind the ears a tilted slab would
+// reach the skull's widest part from below.
 double width_at(const std::vector<Vec3>& pts, const Vec3& nose, const Vec3& up, const Vec3& left, double h,
-                double slab) {
+                double slab, double behind) {
+  const Vec3 front = up.cross(left);  // up_vote passes left = front x up
   double lo = 1e300, hi = -1e300;
   for (const Vec3& s : pts) {
     const Vec3 p = s - nose;
-    if (std::abs(p.dot(up) - h) > slab) continue;
+    if (std::abs(p.dot(up) - h) > slab || p.dot(front) < -behind) continue;
     lo = std::min(lo, p.dot(left));
     hi = std::max(hi, p.dot(left));
   }
@@ -89,9 +93,13 @@ double width_at(const std::vector<Vec3>& pts, const Vec3& nose, const Vec3& up, 
 // is wider than the jaw and the neck below it. The usual +Y / +Z up
 // conventions only break near-ties.
 double up_vote(const std::vector<Vec3>& pts, const Vec3& tip, const Vec3& up, const Vec3& left, double rms) {
-  const double above = width_at(pts, tip, up, left, 0.5 * rms, 0.05 * rms);
-  const double below = width_at(pts, tip, up, left, -0.5 * rms, 0.05 * rms);
-  const double shape = (above - below) / rms;
+  // Both the whole head and its front half (forehead and temples above,
+  // the chin below): a face leaning back makes the first unreliable, a wide
+  // jaw the second; together they held on every head we have.
+  double shape = 0;
+  for (double behind : {1e300, 0.6 * rms})
+    shape += (width_at(pts, tip, up, left, 0.5 * rms, 0.05 * rms, behind) -
+              width_at(pts, tip, up, left, -0.5 * rms, 0.05 * rms, behind)) / rms;
   const double prior = std::max(up.y(), up.z()) > 0.8 ? 1 : (std::min(up.y(), up.z()) < -0.8 ? -1 : 0);
   return shape + 0.02 * prior;
 }
@@ -233,7 +241,10 @@ HeadFrame pitch_frame(const HeadFrame& frame, double pitch, const Mesh& mesh, co
   std::vector<int> pts;
   for (int v = 0; v < static_cast<int>(skin.size()); ++v)
     if (skin[v]) pts.push_back(v);
-  f.nose_vertex = most_forward(mesh, pts, f.front, frame.nose, 0.15 * frame.width);
+  // Turning a rounded tip by up to 30 degrees moves its most forward point
+  // by half its radius of curvature (a few mm); any further and a full
+  // upper lip, a few cm below, could take its place.
+  f.nose_vertex = most_forward(mesh, pts, f.front, frame.nose, 0.06 * frame.width);
   f.nose = row(mesh, f.nose_vertex);
   measure(f, mesh, pts);
   return f;

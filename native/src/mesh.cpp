@@ -19,6 +19,9 @@ void validate(const Mesh& mesh) {
   if (!mesh.triangle_material.empty() &&
       mesh.triangle_material.size() != static_cast<size_t>(mesh.triangles.rows()))
     throw InputError("triangle materials must have one entry per triangle");
+  if (mesh.vertex_colours.rows() != 0 && mesh.vertex_colours.rows() != n)
+    throw InputError("vertex colours must have one row per vertex");
+  if (!mesh.vertex_colours.allFinite()) throw InputError("a vertex colour is not finite (NaN or infinite)");
 }
 
 void MeshBuilder::add_polygon(const std::vector<int>& corners,
@@ -42,6 +45,10 @@ Mesh MeshBuilder::finish(bool has_uvs) const {
     for (size_t c = 0; c < uvs_.size(); ++c) mesh.corner_uvs.row(c) = uvs_[c].transpose();
   }
   if (!materials_.empty()) mesh.triangle_material = material_;
+  if (!colours_.empty() && colours_.size() == vertices_.size()) {
+    mesh.vertex_colours.resize(static_cast<Eigen::Index>(colours_.size()), 3);
+    for (size_t i = 0; i < colours_.size(); ++i) mesh.vertex_colours.row(i) = colours_[i].transpose();
+  }
   mesh.materials = materials_;
   return mesh;
 }

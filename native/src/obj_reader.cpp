@@ -69,7 +69,8 @@ Mesh read_obj(const std::string& path) {
   pm.request_edge_status();
   pm.request_halfedge_texcoords2D();
   pm.request_face_texture_index();
-  OpenMesh::IO::Options opt = OpenMesh::IO::Options::FaceTexCoord;
+  pm.request_vertex_colors();
+  OpenMesh::IO::Options opt = OpenMesh::IO::Options::FaceTexCoord | OpenMesh::IO::Options::VertexColor;
   omerr().disable();  // its per-face complaints would bury our one-line error
   omlog().disable();
   const bool ok = OpenMesh::IO::read_mesh(pm, path, opt);
@@ -84,10 +85,15 @@ Mesh read_obj(const std::string& path) {
   const std::vector<int> original = original_vertex_of(pm);
   std::vector<int> index(pm.n_vertices());
   int kept = 0;
+  const bool has_colours = opt.check(OpenMesh::IO::Options::VertexColor);
   for (const auto vh : pm.vertices()) {
     if (original[vh.idx()] != vh.idx()) continue;
     const auto& p = pm.point(vh);
     builder.add_vertex(Vec3(p[0], p[1], p[2]));
+    if (has_colours) {
+      const auto& c = pm.color(vh);  // OpenMesh stores 0-255
+      builder.add_vertex_colour(Vec3(c[0], c[1], c[2]) / 255.0);
+    }
     index[vh.idx()] = kept++;
   }
   const bool has_uvs = opt.check(OpenMesh::IO::Options::FaceTexCoord);

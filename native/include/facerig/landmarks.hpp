@@ -7,10 +7,14 @@
 #include <utility>
 #include <vector>
 
+#include "facerig/colour_model.hpp"
 #include "facerig/frame.hpp"
 #include "facerig/geometry.hpp"
 #include "facerig/mesh.hpp"
+#include "facerig/texture.hpp"
+#include "facerig/texture_options.hpp"
 #include "facerig/topology.hpp"
+#include "facerig/vertex_colours.hpp"
 
 namespace facerig {
 
@@ -86,8 +90,13 @@ void set_geometric_option(GeometricOptions& options, const std::string& name, do
 struct DetectOptions {
   FrameOptions frame;
   GeometricOptions geometric;
+  TextureOptions texture;
+  TextureModels texture_models = default_texture_models();  // or trained ones (facerig train-texture)
   bool refine_pitch = true;  // second pass in a frame levelled by the first pass's eyes and mouth
 };
+// Sets a GeometricOptions or TextureOptions field by name; throws InputError
+// for an unknown name.
+void set_detect_option(DetectOptions& options, const std::string& name, double value);
 
 // What the search looked at: the surface, its frame and the visible skin.
 struct SurfaceAnalysis {
@@ -110,6 +119,7 @@ struct SearchTrace {
 
 struct Detection {
   Landmarks landmarks;
+  VertexColours colours;  // what the texture stage saw
   std::vector<SearchTrace> traces;
   SurfaceAnalysis analysis;
   Timings timings_ms;  // per stage, then "total"
@@ -125,8 +135,11 @@ Landmarks find_geometric_landmarks(const Mesh& mesh, const SurfaceAnalysis& anal
                                    std::vector<SearchTrace>* traces = nullptr);
 
 // The whole detector: validates the mesh (InputError on bad input), finds the
-// frame and the 13 geometric landmarks. Texture landmarks come out missing
-// with a reason until the texture stage exists.
-Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options = {});
+// frame, the 13 geometric landmarks and, from the colour of the skin
+// (textures[m] is the image of mesh.materials[m]; see load_material_textures,
+// or the mesh's vertex colours), the 8 texture landmarks; those are missing
+// with the reason when the mesh has no colour.
+Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options = {},
+                           const std::vector<Texture>& textures = {});
 
 }  // namespace facerig

@@ -30,11 +30,12 @@ struct Mesh {
   CornerUVs corner_uvs;          // 3T x 2 (corner c of triangle t at row 3t+c), or empty
   std::vector<int> triangle_material;  // T entries (index into materials), or empty
   std::vector<Material> materials;
+  Points vertex_colours;         // V x 3 RGB in 0..1 (OBJ "v x y z r g b", colour attributes), or empty
 };
 
 // Checks what every stage relies on and throws InputError with the reason:
 // at least one triangle, indices in range, finite coordinates, UV/material
-// arrays of matching size.
+// arrays of matching size, finite vertex colours.
 void validate(const Mesh& mesh);
 
 // Accumulates polygons and splits them into triangle fans, so the OBJ reader
@@ -42,15 +43,17 @@ void validate(const Mesh& mesh);
 class MeshBuilder {
  public:
   void add_vertex(const Vec3& p) { vertices_.push_back(p); }
+  void add_vertex_colour(const Vec3& rgb) { colours_.push_back(rgb); }
   // corners: vertex indices in order; uvs: one per corner, or null.
   void add_polygon(const std::vector<int>& corners, const std::vector<Eigen::Vector2d>* uvs,
                    int material);
   void add_material(Material m) { materials_.push_back(std::move(m)); }
   // has_uvs: keep per-corner UVs (polygons added without UVs get (0, 0)).
+  // Vertex colours are kept when every vertex got one.
   Mesh finish(bool has_uvs) const;
 
  private:
-  std::vector<Vec3> vertices_;
+  std::vector<Vec3> vertices_, colours_;
   std::vector<Eigen::Vector3i> triangles_;
   std::vector<Eigen::Vector2d> uvs_;
   std::vector<int> material_;

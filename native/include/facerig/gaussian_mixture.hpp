@@ -1,0 +1,27 @@
+#pragma once
+// A mixture of 3-D Gaussians fitted by expectation-maximisation (the paper's
+// abstract: "the Gaussian Mixture Model of CrCb"): the class models adapt to
+// the colours one region of one head actually has.
+#include <vector>
+
+#include "facerig/colour_model.hpp"
+
+namespace facerig {
+
+struct Mixture {
+  std::vector<Gaussian3> components;
+  std::vector<double> weights;  // sum to 1
+  // log(weight_k p_k(c)) of every component.
+  std::vector<double> log_joint(const Vec3& c) const;
+  // Posterior probability of each component for c.
+  std::vector<double> posteriors(const Vec3& c) const;
+};
+
+// Runs `iterations` EM steps from `initial`. `ridge` is added to every
+// covariance's diagonal and weights stay above `min_weight`, so a component
+// that finds few samples stays a proper, wide density instead of collapsing
+// onto one point.
+Mixture fit_mixture(const std::vector<Vec3>& samples, Mixture initial, int iterations, double ridge,
+                    double min_weight);
+
+}  // namespace facerig
