@@ -30,7 +30,8 @@ ColourJudge local_judge(const ColourJudge& head, const std::vector<int>& domain,
   std::vector<Vec3> samples;
   for (int v : domain)
     if (head.colours.valid[v]) samples.push_back(head.feature(v));
-  Mixture m = fit_mixture(samples, {{skin, model}, {1.0 - kClassShare, kClassShare}}, kSteps, kRidge, kMinWeight);
+  Mixture m = fit_mixture(samples, {{skin, model}, {1.0 - kClassShare, kClassShare}, {0, 1}}, kSteps, kRidge,
+                          kMinWeight);
   const Vec3 apart = m.components[1].mean - m.components[0].mean;
   const double distance2 = apart.dot(m.components[0].covariance.ldlt().solve(apart));
   if (distance2 < kDistinct || apart.dot(model.mean - skin.mean) <= 0) m = {{skin, model}, {0.5, 0.5}};

@@ -40,7 +40,7 @@ Mixture fit_mixture(const std::vector<Vec3>& samples, Mixture m, int iterations,
       cov /= total;
       cov.diagonal().array() += ridge;
       m.components[k].mean = mean;
-      m.components[k].covariance = cov;
+      if (k >= m.keep_covariance.size() || !m.keep_covariance[k]) m.components[k].covariance = cov;
       m.components[k].samples = static_cast<int>(std::lround(total));
       m.weights[k] = std::max(min_weight, total / double(n));
     }

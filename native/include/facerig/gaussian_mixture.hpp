@@ -11,6 +11,9 @@ namespace facerig {
 struct Mixture {
   std::vector<Gaussian3> components;
   std::vector<double> weights;  // sum to 1
+  // Components whose covariance EM keeps (only their mean and weight
+  // move); empty = none.
+  std::vector<char> keep_covariance;
   // log(weight_k p_k(c)) of every component.
   std::vector<double> log_joint(const Vec3& c) const;
   // Posterior probability of each component for c.

@@ -17,7 +17,7 @@ struct TextureOptions {
   double brow_clearance = 0.03;  // searched only this far above the eye's corners
   // A vertex belongs to a class when that class's log density beats every
   // other class's (skin, lips, brows) by this much.
-  double class_margin = 1.0;
+  double class_margin = 2.0;
   // Morphology: close (fill holes and notches), then open (remove specks and
   // spurs). Brows are not opened: a brow's tail is a stroke one or two
   // vertices wide that opening would erase.
