@@ -1,5 +1,6 @@
 // Benchmarks of the detector: each stage on the Lee Perry-Smith scan (8.8k
-// vertices), the whole detector on the scan and on the ICT head (26.7k), and
+// vertices; the texture stage with its 1024 x 1024 photo texture), the whole
+// detector on the scan (without and with colour) and on the ICT head (26.7k), and
 // a scaling series of the scan subdivided 1-to-4 up to ~2.2M vertices.
 // Meshes come from ../shared/data beside the source tree; without it every
 // benchmark is skipped with an error.
@@ -20,6 +21,7 @@
 #include "facerig/geometry.hpp"
 #include "facerig/landmarks.hpp"
 #include "facerig/obj_reader.hpp"
+#include "facerig/texture_landmarks.hpp"
 #include "facerig/topology.hpp"
 
 namespace {
@@ -152,6 +154,56 @@ void BM_Scan_FindGeometricLandmarks(benchmark::State& state) {
 }
 BENCHMARK(BM_Scan_FindGeometricLandmarks)->Unit(benchmark::kMillisecond);
 
+// The scan's texture images, decoded once.
+const std::vector<Texture>& scan_textures() {
+  static const std::vector<Texture> t = load(kScan) ? load_material_textures(*load(kScan)) : std::vector<Texture>{};
+  return t;
+}
+
+void BM_Scan_VertexColours(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  const SurfaceAnalysis& a = *scan_analysis();
+  for (auto _ : state) benchmark::DoNotOptimize(vertex_colours(*m, a.topology, scan_textures()));
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_VertexColours)->Unit(benchmark::kMillisecond);
+
+// Skin model, lips and brows from the colours, given the geometric landmarks.
+void BM_Scan_FindTextureLandmarks(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  const SurfaceAnalysis& a = *scan_analysis();
+  const DetectOptions o;
+  const Landmarks geometric = find_geometric_landmarks(*m, a, o.geometric);
+  const VertexColours colours = vertex_colours(*m, a.topology, scan_textures());
+  const SearchContext ctx{*m, a, o.geometric};
+  for (auto _ : state) {
+    Landmarks l = geometric;
+    find_texture_landmarks(ctx, colours, o.texture_models, o.texture, l);
+    benchmark::DoNotOptimize(l);
+  }
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_FindTextureLandmarks)->Unit(benchmark::kMillisecond);
+
+// The whole texture stage as the detector runs it: colours, then the search.
+void BM_Scan_TextureStage(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  const SurfaceAnalysis& a = *scan_analysis();
+  const DetectOptions o;
+  const Landmarks geometric = find_geometric_landmarks(*m, a, o.geometric);
+  const SearchContext ctx{*m, a, o.geometric};
+  for (auto _ : state) {
+    Landmarks l = geometric;
+    find_texture_landmarks(ctx, vertex_colours(*m, a.topology, scan_textures()), o.texture_models, o.texture, l);
+    benchmark::DoNotOptimize(l);
+  }
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_TextureStage)->Unit(benchmark::kMillisecond);
+
 // ---- the whole detector ------------------------------------------------------
 
 void detect_on(benchmark::State& state, const std::string& relative) {
@@ -163,6 +215,14 @@ void detect_on(benchmark::State& state, const std::string& relative) {
 
 void BM_Scan_DetectLandmarks(benchmark::State& state) { detect_on(state, kScan); }
 BENCHMARK(BM_Scan_DetectLandmarks)->Unit(benchmark::kMillisecond);
+
+void BM_Scan_DetectLandmarksWithTexture(benchmark::State& state) {
+  const Mesh* m = load(kScan);
+  if (!require(state, m, kScan)) return;
+  for (auto _ : state) benchmark::DoNotOptimize(detect_landmarks(*m, {}, scan_textures()));
+  set_size_counters(state, *m);
+}
+BENCHMARK(BM_Scan_DetectLandmarksWithTexture)->Unit(benchmark::kMillisecond);
 
 void BM_Ict_DetectLandmarks(benchmark::State& state) { detect_on(state, kIct); }
 BENCHMARK(BM_Ict_DetectLandmarks)->Unit(benchmark::kMillisecond);

@@ -17,14 +17,15 @@ Vec3 skin_relative_colour(const Vec3& rgb, const Vec3& skin_rgb) {
   return {c.y, c.cr, c.cb};
 }
 
-double Gaussian3::log_density(const Vec3& c) const {
-  const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
-  const Vec3 d = c - mean;
-  const double mahalanobis2 = d.dot(llt.solve(d));
+GaussianDensity::GaussianDensity(const Gaussian3& g) : mean_(g.mean) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(g.covariance);
+  inverse_ = llt.solve(Eigen::Matrix3d::Identity());
   const Eigen::Matrix3d l = llt.matrixL();
   const double log_det = 2.0 * (std::log(l(0, 0)) + std::log(l(1, 1)) + std::log(l(2, 2)));
-  return -0.5 * (mahalanobis2 + log_det + 3.0 * std::log(2.0 * M_PI));
+  log_norm_ = -0.5 * (log_det + 3.0 * std::log(2.0 * M_PI));
 }
+
+double Gaussian3::log_density(const Vec3& c) const { return GaussianDensity(*this).log_density(c); }
 
 double Gaussian3::density(const Vec3& c) const { return std::exp(log_density(c)); }
 

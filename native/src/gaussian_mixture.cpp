@@ -5,9 +5,21 @@
 
 namespace facerig {
 
+void Mixture::prepare() {
+  densities_.clear();
+  log_weights_.clear();
+  for (size_t k = 0; k < components.size(); ++k) {
+    densities_.emplace_back(components[k]);
+    log_weights_.push_back(std::log(weights[k]));
+  }
+}
+
 std::vector<double> Mixture::log_joint(const Vec3& c) const {
   std::vector<double> out(components.size());
-  for (size_t k = 0; k < components.size(); ++k) out[k] = std::log(weights[k]) + components[k].log_density(c);
+  const bool prepared = densities_.size() == components.size();
+  for (size_t k = 0; k < components.size(); ++k)
+    out[k] = prepared ? log_weights_[k] + densities_[k].log_density(c)
+                      : std::log(weights[k]) + components[k].log_density(c);
   return out;
 }
 
@@ -24,6 +36,7 @@ Mixture fit_mixture(const std::vector<Vec3>& samples, Mixture m, int iterations,
   const size_t n = samples.size(), K = m.components.size();
   if (n == 0 || K == 0) return m;
   std::vector<std::vector<double>> r(n);
+  m.prepare();
   for (int it = 0; it < iterations; ++it) {
     for (size_t i = 0; i < n; ++i) r[i] = m.posteriors(samples[i]);
     for (size_t k = 0; k < K; ++k) {
@@ -47,6 +60,7 @@ Mixture fit_mixture(const std::vector<Vec3>& samples, Mixture m, int iterations,
     double sum = 0;
     for (double w : m.weights) sum += w;
     for (double& w : m.weights) w /= sum;
+    m.prepare();
   }
   return m;
 }

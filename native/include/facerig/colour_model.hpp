@@ -34,6 +34,22 @@ struct Gaussian3 {
   double density(const Vec3& c) const;
 };
 
+// A Gaussian3 ready to evaluate: the inverse and the normalising constant
+// worked out once, for loops over many colours.
+class GaussianDensity {
+ public:
+  explicit GaussianDensity(const Gaussian3& g);
+  double log_density(const Vec3& c) const {
+    const Vec3 d = c - mean_;
+    return log_norm_ - 0.5 * d.dot(inverse_ * d);
+  }
+
+ private:
+  Vec3 mean_;
+  Eigen::Matrix3d inverse_;
+  double log_norm_;
+};
+
 // Mean and unbiased covariance of the samples (paper: mu and Sigma of formula
 // (2)), with `ridge` added to the diagonal so that few or identical samples
 // still give a proper density. Throws InputError for fewer than 2 samples.

@@ -9,6 +9,12 @@
 namespace facerig {
 
 struct Mixture {
+  Mixture() = default;
+  Mixture(std::vector<Gaussian3> c, std::vector<double> w, std::vector<char> keep = {})
+      : components(std::move(c)), weights(std::move(w)), keep_covariance(std::move(keep)) {
+    prepare();
+  }
+
   std::vector<Gaussian3> components;
   std::vector<double> weights;  // sum to 1
   // Components whose covariance EM keeps (only their mean and weight
@@ -18,6 +24,14 @@ struct Mixture {
   std::vector<double> log_joint(const Vec3& c) const;
   // Posterior probability of each component for c.
   std::vector<double> posteriors(const Vec3& c) const;
+  // Works out each component's density once; call after changing the
+  // components or weights (fit_mixture does). Without it the two functions
+  // above still work, only slower.
+  void prepare();
+
+ private:
+  std::vector<GaussianDensity> densities_;
+  std::vector<double> log_weights_;
 };
 
 // Runs `iterations` EM steps from `initial`. `ridge` is added to every
