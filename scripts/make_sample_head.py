@@ -8,6 +8,8 @@ Writes into OUT_DIR:
                               UV spheres "eyeball_L", "eyeball_R"; v/vt faces
   sample_head.mtl             skin material with map_Kd, plain Kd eye materials
   sample_head_color.png       1024x1024 skin texture, lips and brows painted
+  sample_head_labels.png      where lips (red) and brows (green) were painted:
+                              a training example for `facerig train-texture`
   sample_head.landmarks.json  the 21 reference landmarks, known by construction
 
 Coordinates: centimetres, +Y up, the face looks +Z, the subject's own left is
@@ -1121,14 +1123,20 @@ def ear_flush(p, head):
 
 
 def paint(colour, where, weight, target):
-    """Blend `target` into the texels selected by `where` with weight(points)."""
+    """Blend `target` into the texels selected by `where` with weight(points).
+    Returns the texels painted more than half over (a boolean image)."""
     idx = np.nonzero(where)
     w = np.clip(weight(idx), 0.0, 1.0)[:, None].astype(np.float32)
     colour[idx] += (np.asarray(target, np.float32) - colour[idx]) * w
+    covered = np.zeros(where.shape, bool)
+    covered[idx] = w[:, 0] > 0.5
+    return covered
 
 
 def paint_texture(points0, roll, head, rng):
-    """RGB texture from the chart coordinates (and lid-roll depth) of the skin grid."""
+    """RGB texture from the chart coordinates (and lid-roll depth) of the skin
+    grid, and the label image of what was painted: red where lips are, green
+    where brows are (the training example `facerig train-texture` takes)."""
     attr = np.concatenate([points0, roll[..., None]], -1).astype(np.float32)
     pole = np.append(base_point(UP[None, :], head)[0], 0.0).astype(np.float32)
     t = grid_attribute_sampler(attr, pole, TEXTURE_SIZE)
@@ -1145,12 +1153,14 @@ def paint_texture(points0, roll, head, rng):
     paint(colour, face & (np.abs(x) < 7.0) & (y > -4.5) & (y < 0.6), chart(cheek_flush), (0.82, 0.5, 0.45))
     paint(colour, np.abs(x) > 3.0, lambda idx: ear_flush(p[idx], head), (0.82, 0.5, 0.45))
     paint(colour, face & (np.abs(x) < 2.0) & (y > -3.6) & (y < -2.0), chart(nostril_mask), (0.32, 0.17, 0.15))
-    paint(colour, face & (np.abs(x) < 3.5) & (y > -8.0) & (y < -3.5), chart(lip_mask), (0.72, 0.3, 0.32))
-    paint(colour, face & (np.abs(x) < 6.5) & (y > 2.0) & (y < 5.0),
-          chart(lambda a, b, h: brow_mask(a, b, h, strands)), (0.16, 0.1, 0.07))
+    labels = np.zeros(colour.shape, np.uint8)
+    labels[..., 0] = 255 * paint(colour, face & (np.abs(x) < 3.5) & (y > -8.0) & (y < -3.5), chart(lip_mask),
+                                 (0.72, 0.3, 0.32))
+    labels[..., 1] = 255 * paint(colour, face & (np.abs(x) < 6.5) & (y > 2.0) & (y < 5.0),
+                                 chart(lambda a, b, h: brow_mask(a, b, h, strands)), (0.16, 0.1, 0.07))
     # the lid margin keeps the skin colour; deeper in, the roll turns red
     paint(colour, depth > 0.0, lambda idx: smoothstep(0.6 * LID_ROLL, LID_ROLL, depth[idx]), (0.45, 0.2, 0.2))
-    return np.clip(colour * 255.0 + 0.5, 0, 255).astype(np.uint8)
+    return np.clip(colour * 255.0 + 0.5, 0, 255).astype(np.uint8), labels
 
 
 def write_png(path, rgb):
@@ -1299,7 +1309,9 @@ def build(out_dir, seed):
               [("skin", skin), ("eyeball_L", eyes[0]), ("eyeball_R", eyes[1])])
     write_mtl(os.path.join(out_dir, "sample_head.mtl"), "sample_head_color.png")
     rng = random.Random(seed * 7919 + 1)
-    write_png(os.path.join(out_dir, "sample_head_color.png"), paint_texture(base_point(dirs, head), roll, head, rng))
+    texture, labels = paint_texture(base_point(dirs, head), roll, head, rng)
+    write_png(os.path.join(out_dir, "sample_head_color.png"), texture)
+    write_png(os.path.join(out_dir, "sample_head_labels.png"), labels)
     marks = landmarks(head, solved, skin.vertices, scale)
     with open(os.path.join(out_dir, "sample_head.landmarks.json"), "w") as f:
         json.dump({"mesh": "sample_head.obj", "units": "cm", "landmarks": marks}, f, indent=1)

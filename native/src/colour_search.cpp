@@ -30,7 +30,24 @@ ColourJudge local_judge(const ColourJudge& head, const std::vector<int>& domain,
   std::vector<Vec3> samples;
   for (int v : domain)
     if (head.colours.valid[v]) samples.push_back(head.feature(v));
-  Mixture m = fit_mixture(samples, {{skin, model}, {1.0 - kClassShare, kClassShare}, {0, 1}}, kSteps, kRidge,
+  if (samples.empty()) return {head.colours, head.skin_rgb, {{skin, model}, {0.5, 0.5}}, {ColourClass::skin, wanted}, head.margin};
+  // Start the class where this region's most class-like colours are (the
+  // share kClassShare that the trained model prefers most over the skin), not
+  // at the trained mean: a brow on dark skin is far lighter than a brow on
+  // pale skin, relative to its skin, and EM from too far away settles on
+  // some other shade.
+  const GaussianDensity skin_density(skin), model_density(model);
+  std::vector<std::pair<double, size_t>> preference;
+  for (size_t i = 0; i < samples.size(); ++i)
+    preference.emplace_back(model_density.log_density(samples[i]) - skin_density.log_density(samples[i]), i);
+  const size_t top = std::max<size_t>(1, static_cast<size_t>(kClassShare * double(samples.size())));
+  std::partial_sort(preference.begin(), preference.begin() + static_cast<long>(top), preference.end(),
+                    std::greater<>());
+  Gaussian3 start = model;
+  start.mean.setZero();
+  for (size_t k = 0; k < top; ++k) start.mean += samples[preference[k].second];
+  start.mean /= double(top);
+  Mixture m = fit_mixture(samples, {{skin, start}, {1.0 - kClassShare, kClassShare}, {0, 1}}, kSteps, kRidge,
                           kMinWeight);
   const Vec3 apart = m.components[1].mean - m.components[0].mean;
   const double distance2 = apart.dot(m.components[0].covariance.ldlt().solve(apart));

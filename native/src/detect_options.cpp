@@ -48,6 +48,7 @@ const std::vector<std::pair<const char*, double TextureOptions::*>>& texture_opt
       {"brow_radius", &O::brow_radius},
       {"brow_clearance", &O::brow_clearance},
       {"class_margin", &O::class_margin},
+      {"smooth_rings", &O::smooth_rings},
       {"close_rings", &O::close_rings},
       {"lip_open_rings", &O::lip_open_rings},
       {"brow_open_rings", &O::brow_open_rings},

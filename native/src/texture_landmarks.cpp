@@ -40,12 +40,14 @@ LandmarkPoint combine(const SearchContext& s, const LandmarkPoint& shape, const 
 
 }  // namespace
 
-void find_texture_landmarks(const SearchContext& ctx, const VertexColours& colours, const TextureModels& models,
+void find_texture_landmarks(const SearchContext& ctx, const VertexColours& raw, const TextureModels& models,
                             const TextureOptions& options, Landmarks& out) {
   auto all_missing = [&](const std::string& reason) {
     for (Landmark l : kTextureLandmarks) out[l] = missing(reason);
   };
-  if (!colours.any()) return all_missing(colours.missing_reason);
+  if (!raw.any()) return all_missing(raw.missing_reason);
+  const VertexColours colours =
+      smooth_colours(ctx.analysis.topology, raw, static_cast<int>(options.smooth_rings));
   const SkinColour skin = estimate_skin_colour(ctx, colours, options);
   if (skin.samples == 0) return all_missing("the cheeks and forehead have no colour to learn the skin from");
   const ColourJudge judge = head_colour_judge(colours, skin, models, options.class_margin);

@@ -53,4 +53,24 @@ VertexColours vertex_colours(const Mesh& mesh, const Topology& topo, const std::
   return out;
 }
 
+VertexColours smooth_colours(const Topology& topo, VertexColours c, int rings) {
+  for (int r = 0; r < rings; ++r) {
+    Points next = c.rgb;
+    for (int v = 0; v < topo.vertex_count(); ++v) {
+      if (!c.valid[v] || topo.representative[v] != v) continue;
+      Vec3 sum = c.rgb.row(v).transpose();
+      int n = 1;
+      topo.for_each_neighbour(v, [&](int w) {
+        if (!c.valid[w]) return;
+        sum += c.rgb.row(w).transpose();
+        ++n;
+      });
+      next.row(v) = (sum / n).transpose();
+    }
+    for (int v = 0; v < topo.vertex_count(); ++v) next.row(v) = next.row(topo.representative[v]);
+    c.rgb = std::move(next);
+  }
+  return c;
+}
+
 }  // namespace facerig

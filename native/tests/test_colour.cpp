@@ -8,6 +8,7 @@
 #include "facerig/colour_model.hpp"
 #include "facerig/gaussian_mixture.hpp"
 #include "facerig/texture.hpp"
+#include "facerig/texture_training.hpp"
 #include "facerig/topology.hpp"
 #include "facerig/vertex_colours.hpp"
 #include "test_meshes.hpp"
@@ -196,6 +197,33 @@ TEST(VertexColours, VertexColoursStandInAndNoColourSaysWhy) {
   const VertexColours no_image = vertex_colours(uv, topo, {Texture{}});
   EXPECT_FALSE(no_image.any());
   EXPECT_NE(no_image.missing_reason.find("no material"), std::string::npos);
+}
+
+TEST(TextureTraining, LabelsComeFromAMaskImageOrAVertexList) {
+  // Mask: left half red (lips), right half green (brows); the first
+  // triangle's UVs sit on the left, the second's on the right.
+  Image mask = solid(2, 1, {1, 0, 0});
+  mask.rgb[3] = 0.0f;
+  mask.rgb[4] = 1.0f;
+  Mesh m = two_triangles();
+  m.corner_uvs << 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.75, 0.5, 0.75, 0.5, 0.75, 0.5;
+  std::vector<char> lips, brows;
+  labels_from_mask(m, {}, mask, lips, brows);
+  EXPECT_EQ(lips, (std::vector<char>{1, 1, 1, 0}));
+  EXPECT_EQ(brows, (std::vector<char>{0, 1, 1, 1}));
+  // Triangles of an untextured material are not read.
+  m.triangle_material = {0, 1};
+  m.materials = {{"face", ""}, {"eyes", ""}};
+  labels_from_mask(m, {Texture{{{0, mask}}}, Texture{}}, mask, lips, brows);
+  EXPECT_EQ(brows, (std::vector<char>{0, 0, 0, 0}));
+  labels_from_json("{\"lips\": [0, 2], \"brows\": [3]}", 4, lips, brows);
+  EXPECT_EQ(lips, (std::vector<char>{1, 0, 1, 0}));
+  EXPECT_EQ(brows, (std::vector<char>{0, 0, 0, 1}));
+  EXPECT_THROW(labels_from_json("{\"lips\": [4]}", 4, lips, brows), InputError);
+  EXPECT_THROW(labels_from_json("[1, 2]", 4, lips, brows), InputError);
+  Mesh no_uvs = two_triangles();
+  no_uvs.corner_uvs.resize(0, 2);
+  EXPECT_THROW(labels_from_mask(no_uvs, {}, mask, lips, brows), InputError);
 }
 
 TEST(Texture, MissingImagesAreReportedNotFatal) {

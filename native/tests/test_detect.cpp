@@ -10,6 +10,7 @@
 
 #include "facerig/frame.hpp"
 #include "facerig/landmarks.hpp"
+#include "facerig/texture.hpp"
 #include "test_heads.hpp"
 
 namespace facerig {
@@ -206,7 +207,7 @@ TEST_P(Accuracy, LeftIsTheSubjectsLeft) {
   }
 }
 
-TEST_P(Accuracy, TextureLandmarksMissingWithAReasonAndTimingsReported) {
+TEST_P(Accuracy, WithoutColourTextureLandmarksAreMissingWithAReasonAndTimingsReported) {
   const Head& head = *GetParam().head;
   FACERIG_REQUIRE_HEAD(head);
   const Detection& d = detection(head, poses().front());
@@ -222,6 +223,36 @@ TEST_P(Accuracy, TextureLandmarksMissingWithAReasonAndTimingsReported) {
 
 INSTANTIATE_TEST_SUITE_P(RealHeads, Accuracy, ::testing::Values(HeadParam{&kIct}, HeadParam{&kLee}),
                          [](const ::testing::TestParamInfo<HeadParam>& info) { return short_name(info.param.head); });
+
+// The scan with its photographic texture: lips and brows from colour near
+// the reference (today: lips 1-4.5 %, brow ends 1-11 % IOD; the brows' outer
+// ends fade out in the photo and are the least certain).
+TEST(LeePerrySmithTextured, TextureLandmarksNearTheReference) {
+  FACERIG_REQUIRE_HEAD(kLee);
+  const Mesh& mesh = *load_head(kLee);
+  std::vector<std::string> problems;
+  const std::vector<Texture> textures = load_material_textures(mesh, &problems);
+  ASSERT_TRUE(problems.empty()) << problems.front();
+  const Detection d = detect_landmarks(mesh, {}, textures);
+  EXPECT_EQ(d.colours.source, "texture");
+  const Reference ref = load_reference(kLee);
+  for (int i = kGeometricCount; i < kLandmarkCount; ++i) {
+    const Landmark l = static_cast<Landmark>(i);
+    const LandmarkPoint& p = d.landmarks[l];
+    ASSERT_TRUE(p.found) << landmark_name(l) << ": " << p.reason;
+    const bool brow = i <= static_cast<int>(Landmark::brow_outer_R);
+    const double nme = (p.position - *ref[l]).norm() / ref.iod();
+    EXPECT_LT(nme, brow ? 0.15 : 0.08) << landmark_name(l) << " off by " << 100 * nme << " % IOD";
+    EXPECT_GT(p.confidence, 0.0) << landmark_name(l);
+    EXPECT_LE(p.confidence, 1.0) << landmark_name(l);
+  }
+  // The mouth corners combine shape and colour: no worse than the tripwire.
+  for (Landmark l : {Landmark::mouth_corner_L, Landmark::mouth_corner_R})
+    EXPECT_LT((d.landmarks[l].position - *ref[l]).norm() / ref.iod(), 0.06) << landmark_name(l);
+  bool timed = false;
+  for (const auto& [stage, ms] : d.timings_ms) timed |= stage == "texture";
+  EXPECT_TRUE(timed);
+}
 
 TEST(MediaPipeFace, HasNoEarsAndSaysWhy) {
   // A face mask without ears: the ear roots and jaw hinges come out missing,

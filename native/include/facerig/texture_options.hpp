@@ -18,6 +18,7 @@ struct TextureOptions {
   // A vertex belongs to a class when that class's log density beats every
   // other class's (skin, lips, brows) by this much.
   double class_margin = 2.0;
+  double smooth_rings = 1;  // colours averaged over this many vertex rings first (noise)
   // Morphology: close (fill holes and notches), then open (remove specks and
   // spurs). Brows are not opened: a brow's tail is a stroke one or two
   // vertices wide that opening would erase.

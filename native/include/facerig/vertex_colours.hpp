@@ -25,4 +25,10 @@ struct VertexColours {
 // mesh's vertex colours when it has them.
 VertexColours vertex_colours(const Mesh& mesh, const Topology& topo, const std::vector<Texture>& textures);
 
+// The colours averaged with their one-ring neighbours, `rings` times (only
+// vertices with a colour take part). Texel noise, skin pores and JPEG blocks
+// shrink by about the square root of the ring's size, while lips and brows,
+// many rings across, keep their shape.
+VertexColours smooth_colours(const Topology& topo, VertexColours colours, int rings);
+
 }  // namespace facerig
