@@ -20,6 +20,10 @@ GEOMETRIC_NAMES = (
     "mouth_corner_L", "mouth_corner_R", "eye_outer_L", "eye_outer_R",
     "eye_inner_L", "eye_inner_R", "nose_tip", "nose_wing_L", "nose_wing_R",
     "ear_root_L", "ear_root_R", "jaw_hinge_L", "jaw_hinge_R")
+TEXTURE_NAMES = (
+    "brow_inner_L", "brow_inner_R", "brow_outer_L", "brow_outer_R",
+    "lip_upper_center", "lip_lower_center", "lip_corner_L", "lip_corner_R")
+FACERIG_CLI = os.path.join(ROOT, "build", "bin", "facerig")
 
 # OBJ file (x, y, z) -> Blender (x, -z, y): what import_scene.obj does with
 # axis_forward='-Z', axis_up='Y'.
@@ -63,6 +67,33 @@ def sample_head():
         raise unittest.SkipTest(_sample_error)
     return (os.path.join(_sample_dir, "sample_head.obj"),
             os.path.join(_sample_dir, "sample_head.landmarks.json"))
+
+
+def sample_labels():
+    """The sample head's label image (red = lips, green = brows)."""
+    return os.path.join(os.path.dirname(sample_head()[0]), "sample_head_labels.png")
+
+
+_ict_dir = None
+
+
+def ict_textured_heads(seeds):
+    """[(obj, reference)] of ICT heads with painted textures, written by
+    ../shared/tools/ict_sample.py --texture once per run; skips the calling
+    test when ../shared is absent."""
+    global _ict_dir
+    tool = shared_path("tools", "ict_sample.py")
+    if _ict_dir is None:
+        _ict_dir = tempfile.mkdtemp(prefix="facerig_ict_")
+        atexit.register(shutil.rmtree, _ict_dir, True)
+    heads = []
+    for seed in seeds:
+        obj = os.path.join(_ict_dir, "ict_%d_0.obj" % seed)
+        if not os.path.isfile(obj):
+            subprocess.run([SYSTEM_PYTHON, tool, _ict_dir, "--seed", str(seed), "--texture"], check=True,
+                           stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
+        heads.append((obj, obj[:-4] + ".landmarks.json"))
+    return heads
 
 
 def shared_path(*parts):
@@ -110,11 +141,11 @@ def inter_ocular(points):
     return float(np.linalg.norm(points["eye_outer_L"] - points["eye_outer_R"]))
 
 
-def landmark_errors(found, ref):
-    """{name: error / reference inter-ocular distance} for the geometric names in ref; None when missing."""
+def landmark_errors(found, ref, names=GEOMETRIC_NAMES):
+    """{name: error / reference inter-ocular distance} for the names in ref; None when missing."""
     iod = inter_ocular(ref)
     errors = {}
-    for name in GEOMETRIC_NAMES:
+    for name in names:
         if name not in ref:
             continue
         p = found.get(name)

@@ -24,7 +24,7 @@ def _vector(v, what):
     return values
 
 
-def detect_landmarks(obj, use_world_space=False, up=None, front=None):
+def detect_landmarks(obj, use_world_space=False, up=None, front=None, use_colour=True):
     """Finds the facial landmarks on a head mesh object.
 
     obj: a mesh object (its base mesh is read; modifiers are not applied; the
@@ -33,23 +33,32 @@ def detect_landmarks(obj, use_world_space=False, up=None, front=None):
     everything is in the object's local space. up, front: optional axis hints
     (3 numbers each, in that same space), e.g. up=(0, 0, 1), front=(0, -1, 0)
     for a head standing in Blender's usual orientation; None lets the
-    detector find them.
+    detector find them. use_colour: find lips and brows from the colour of
+    the skin (the image feeding each material's Base Color, or the active
+    colour attribute); without colour, or when the mesh has none, the 8
+    texture landmarks are None with the reason.
 
     Returns the landmark dict (see ../shared/data/landmarks.md):
     {"landmarks": {name: {"xyz": [x, y, z], "vertex": i, "confidence": c}
     or None}, "reasons": {name: why missing}, "frame": {...},
-    "timings_ms": {...}, "object": obj.name, "space": "world" | "local"}.
+    "timings_ms": {...}, "colour": "texture" | "vertex colours" | None,
+    "colour_notes": [why a material gave no colour], "object": obj.name,
+    "space": "world" | "local"}.
     Vertex indices are the mesh's own.
     Raises FaceRigError (a ValueError) for bad input: not a mesh, an empty
     mesh, a mesh that is not a head, or the native module missing.
     """
     module = native.get()
     vertices, triangles, uvs = mesh_io.mesh_arrays(obj, use_world_space=use_world_space)
+    materials, images, vertex_colours, notes = (mesh_io.surface_colour(obj) if use_colour
+                                                else (None, None, None, []))
     try:
-        result = module.detect_landmarks(vertices, triangles, uvs=uvs,
+        result = module.detect_landmarks(vertices, triangles, uvs=uvs, triangle_materials=materials,
+                                         images=images, vertex_colors=vertex_colours,
                                          up=_vector(up, "up"), front=_vector(front, "front"))
     except module.InputError as e:
         raise FaceRigError("'%s': %s" % (obj.name, e)) from None
+    result["colour_notes"] = notes
     result["object"] = obj.name
     result["space"] = "world" if use_world_space else "local"
     return result

@@ -1,10 +1,13 @@
-"""Blender mesh objects to numpy arrays (and, later, back).
+"""Blender mesh objects to numpy arrays (and, later, back): geometry, UVs,
+and the colour the materials' images or colour attributes give the mesh.
 
 Reads with foreach_get only (no per-vertex Python loops) and never changes the
 object or its mesh: the triangulation comes from the mesh's loop triangles
 (a runtime cache Blender keeps for drawing), the coordinates are the mesh's
 own (modifiers are not applied: the rig is built on the base mesh).
 """
+import re
+
 import numpy as np
 
 from .errors import FaceRigError
@@ -81,3 +84,102 @@ def mesh_arrays(obj, use_world_space=False, with_uvs=True):
     if uvs is not None:
         uvs = np.ascontiguousarray(uvs.reshape(t * 3, 2))
     return np.ascontiguousarray(vertices), np.ascontiguousarray(triangles), uvs
+
+
+def _base_color_image(material):
+    """The image that paints a material: the Image Texture node feeding the
+    Principled BSDF's Base Color (followed back through other nodes, e.g. a
+    Hue/Saturation or Mix in between), else the node tree's active image
+    node, else None."""
+    if material is None or not material.use_nodes or material.node_tree is None:
+        return None
+    nodes = material.node_tree.nodes
+    for bsdf in (n for n in nodes if n.type == 'BSDF_PRINCIPLED'):
+        todo = [bsdf.inputs["Base Color"]]
+        seen = set()
+        while todo:
+            socket = todo.pop()
+            for link in socket.links:
+                node = link.from_node
+                if node.name in seen:
+                    continue
+                seen.add(node.name)
+                if node.type == 'TEX_IMAGE' and node.image is not None:
+                    return node.image
+                todo.extend(node.inputs)
+    active = nodes.active
+    if active is not None and active.type == 'TEX_IMAGE' and active.image is not None:
+        return active.image
+    return next((n.image for n in nodes if n.type == 'TEX_IMAGE' and n.image is not None), None)
+
+
+def _image_pixels(image):
+    """An image as the core takes it: an (H, W, 4) float32 array with rows
+    from the top (Blender stores the bottom row first), or the file path for
+    UDIM tiles (the core reads every tile), or None when it has no pixels."""
+    if image.source == 'TILED':
+        return _udim_path(image.filepath_from_user())
+    w, h = image.size
+    channels = image.channels
+    if w == 0 or h == 0 or len(image.pixels) != w * h * channels:
+        return None
+    px = np.empty(w * h * channels, dtype=np.float32)
+    image.pixels.foreach_get(px)
+    px = px.reshape(h, w, channels)[::-1]
+    if channels == 1:
+        px = np.repeat(px, 3, axis=2)
+    return np.ascontiguousarray(px[..., :4] if channels >= 3 else px[..., :3])
+
+
+def _udim_path(path):
+    """A tiled image's path with the "<UDIM>" token the core expands (Blender
+    may store one tile's name, face.1001.png, instead)."""
+    return path if "<UDIM>" in path else re.sub(r"\.1\d{3}\.", ".<UDIM>.", path)
+
+
+def _vertex_colours(mesh):
+    """The active colour attribute averaged per vertex as (N, 3) sRGB 0-1,
+    or None when the mesh has none."""
+    attrs = getattr(mesh, "color_attributes", None)
+    attr = attrs.active_color if attrs is not None else None
+    if attr is None:
+        return None
+    n = len(attr.data)
+    rgba = np.empty(n * 4, dtype=np.float32)
+    try:
+        attr.data.foreach_get("color_srgb", rgba)
+    except (AttributeError, TypeError, RuntimeError):
+        attr.data.foreach_get("color", rgba)
+    rgba = rgba.reshape(n, 4)
+    if attr.domain == 'POINT':
+        return rgba[:, :3].astype(np.float64)
+    corner_vertex = np.empty(len(mesh.loops), dtype=np.int32)
+    mesh.loops.foreach_get("vertex_index", corner_vertex)
+    sums = np.zeros((len(mesh.vertices), 3))
+    counts = np.zeros(len(mesh.vertices))
+    np.add.at(sums, corner_vertex, rgba[:, :3])
+    np.add.at(counts, corner_vertex, 1.0)
+    return sums / np.maximum(counts, 1.0)[:, None]
+
+
+def surface_colour(obj):
+    """What colours the mesh, for the texture landmarks.
+
+    Returns (triangle_materials (T,) int32 material slot of each loop
+    triangle, images [one per material slot: pixel array, UDIM path or
+    None], vertex_colours (N, 3) or None, notes [why a slot gave no
+    colour]). Reads only; nothing is changed.
+    """
+    mesh = _check(obj)
+    mesh.calc_loop_triangles()
+    t = len(mesh.loop_triangles)
+    materials = np.empty(t, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("material_index", materials)
+    images, notes = [], []
+    for slot in obj.material_slots:
+        image = _base_color_image(slot.material)
+        pixels = None if image is None else _image_pixels(image)
+        if image is not None and pixels is None:
+            notes.append("image '%s' of material '%s' has no pixels (file missing?)" % (image.name, slot.name))
+        images.append(pixels)
+    return materials, images, _vertex_colours(mesh), notes

@@ -55,10 +55,12 @@ Image image_from_array(const py::array& array) {
   return image;
 }
 
-// One material's texture: None, an image, or {udim: image} for UDIM tiles.
+// One material's texture: None, an image, {udim: image} for UDIM tiles, or
+// an image file's path (loaded by the core, UDIM tiles included).
 Texture texture_from_python(const py::handle& item) {
   Texture t;
   if (item.is_none()) return t;
+  if (py::isinstance<py::str>(item)) return load_texture(item.cast<std::string>());
   if (py::isinstance<py::dict>(item)) {
     for (const auto& [tile, image] : item.cast<py::dict>())
       t.tiles.push_back({tile.cast<int>(), image_from_array(py::array::ensure(image))});
@@ -196,7 +198,7 @@ PYBIND11_MODULE(facerig_native, m) {
         py::arg("colours") = false, py::arg("options") = std::map<std::string, double>{},
         "Find the facial landmarks. vertices (N,3) float, triangles (T,3) int, uvs (3T,2) per corner or None;\n"
         "triangle_materials (T,) int and images (one per material: None, an (H,W,3|4) uint8 or 0-1 float array with\n"
-        "rows from the top, or {udim: array}) give the colour, or vertex_colors (N,3) 0-1; texture_models: the JSON\n"
+        "rows from the top, {udim: array}, or an image file's path) give the colour, or vertex_colors (N,3) 0-1; texture_models: the JSON\n"
         "text of train-texture (default: built in). up/front: optional axis hints; options: detection constants by\n"
         "name (see detect_options()). Returns the landmark JSON as a dict (see landmarks.md); with traces=True also\n"
         "what every feature search looked at, with colours=True the colour each vertex got. Raises InputError on bad input.");

@@ -70,41 +70,50 @@ Image load_image(const std::string& path) {
   return image;
 }
 
-std::vector<Texture> load_material_textures(const Mesh& mesh, std::vector<std::string>* problems) {
-  std::vector<Texture> textures(mesh.materials.size());
+Texture load_texture(const std::string& path, std::vector<std::string>* problems) {
+  Texture texture;
   auto report = [&](const std::string& line) {
     if (problems) problems->push_back(line);
   };
+  std::smatch found;
+  const std::string file = std::filesystem::path(path).filename().string();
+  if (std::regex_search(file, found, udim_pattern())) {
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    const std::string before = file.substr(0, found.position(0) + (found[1].matched ? found[1].length() : 0));
+    const std::string after = file.substr(found.position(0) + found.length(0));
+    for (int tile = 1001; tile <= 1100; ++tile) {
+      const std::filesystem::path candidate = folder / (before + std::to_string(tile) + after);
+      if (!std::filesystem::exists(candidate)) continue;
+      try {
+        texture.tiles.push_back({tile, load_image(candidate.string())});
+      } catch (const InputError& e) {
+        report(e.what());
+      }
+    }
+    if (texture.empty()) report("no UDIM tile of '" + path + "' exists");
+    return texture;
+  }
+  if (!std::filesystem::exists(path)) {
+    report("the image '" + path + "' does not exist");
+    return texture;
+  }
+  try {
+    texture.tiles.push_back({0, load_image(path)});
+  } catch (const InputError& e) {
+    report(e.what());
+  }
+  return texture;
+}
+
+std::vector<Texture> load_material_textures(const Mesh& mesh, std::vector<std::string>* problems) {
+  std::vector<Texture> textures(mesh.materials.size());
   for (size_t m = 0; m < mesh.materials.size(); ++m) {
     const std::string& path = mesh.materials[m].texture_path;
     if (path.empty()) continue;
-    std::smatch found;
-    const std::string file = std::filesystem::path(path).filename().string();
-    if (std::regex_search(file, found, udim_pattern())) {
-      const std::string folder = std::filesystem::path(path).parent_path().string();
-      const std::string before = file.substr(0, found.position(0) + (found[1].matched ? found[1].length() : 0));
-      const std::string after = file.substr(found.position(0) + found.length(0));
-      for (int tile = 1001; tile <= 1100; ++tile) {
-        const std::filesystem::path candidate = std::filesystem::path(folder) / (before + std::to_string(tile) + after);
-        if (!std::filesystem::exists(candidate)) continue;
-        try {
-          textures[m].tiles.push_back({tile, load_image(candidate.string())});
-        } catch (const InputError& e) {
-          report(e.what());
-        }
-      }
-      if (textures[m].empty()) report("no UDIM tile of '" + path + "' exists");
-      continue;
-    }
-    if (!std::filesystem::exists(path)) {
-      report("the image '" + path + "' of material '" + mesh.materials[m].name + "' does not exist");
-      continue;
-    }
-    try {
-      textures[m].tiles.push_back({0, load_image(path)});
-    } catch (const InputError& e) {
-      report(e.what());
-    }
+    std::vector<std::string> own;
+    textures[m] = load_texture(path, &own);
+    for (const auto& line : own)
+      if (problems) problems->push_back("material '" + mesh.materials[m].name + "': " + line);
   }
   return textures;
 }

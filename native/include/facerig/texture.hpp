@@ -36,6 +36,11 @@ Vec3 sample_bilinear(const Image& image, double u, double v);
 // InputError with the file name and reason when it cannot.
 Image load_image(const std::string& path);
 
+// The texture an image path names: one image, or every existing UDIM tile
+// when the path holds "<UDIM>" or a tile number as in face.1001.png. A
+// missing or unreadable file gives an empty texture and a line in `problems`.
+Texture load_texture(const std::string& path, std::vector<std::string>* problems = nullptr);
+
 // The texture of each material (index = material), read from the materials'
 // texture paths. A path holding "<UDIM>" or a tile number as in face.1001.png
 // loads every tile that exists. Materials whose image is missing or
