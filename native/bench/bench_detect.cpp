@@ -169,39 +169,28 @@ void BM_Scan_VertexColours(benchmark::State& state) {
 }
 BENCHMARK(BM_Scan_VertexColours)->Unit(benchmark::kMillisecond);
 
-// Skin model, lips and brows from the colours, given the geometric landmarks.
-void BM_Scan_FindTextureLandmarks(benchmark::State& state) {
+// Skin model, lips and brows from the colours, given the geometric
+// landmarks; with lookup, the colour lookup too (the texture stage as the
+// detector runs it).
+void texture_search(benchmark::State& state, bool with_lookup) {
   const Mesh* m = load(kScan);
   if (!require(state, m, kScan)) return;
   const SurfaceAnalysis& a = *scan_analysis();
   const DetectOptions o;
   const Landmarks geometric = find_geometric_landmarks(*m, a, o.geometric);
-  const VertexColours colours = vertex_colours(*m, a.topology, scan_textures());
+  const VertexColours looked_up = vertex_colours(*m, a.topology, scan_textures());
   const SearchContext ctx{*m, a, o.geometric};
   for (auto _ : state) {
     Landmarks l = geometric;
-    find_texture_landmarks(ctx, colours, o.texture_models, o.texture, l);
+    find_texture_landmarks(ctx, with_lookup ? vertex_colours(*m, a.topology, scan_textures()) : looked_up,
+                           o.texture_models, o.texture, l);
     benchmark::DoNotOptimize(l);
   }
   set_size_counters(state, *m);
 }
+void BM_Scan_FindTextureLandmarks(benchmark::State& state) { texture_search(state, false); }
 BENCHMARK(BM_Scan_FindTextureLandmarks)->Unit(benchmark::kMillisecond);
-
-// The whole texture stage as the detector runs it: colours, then the search.
-void BM_Scan_TextureStage(benchmark::State& state) {
-  const Mesh* m = load(kScan);
-  if (!require(state, m, kScan)) return;
-  const SurfaceAnalysis& a = *scan_analysis();
-  const DetectOptions o;
-  const Landmarks geometric = find_geometric_landmarks(*m, a, o.geometric);
-  const SearchContext ctx{*m, a, o.geometric};
-  for (auto _ : state) {
-    Landmarks l = geometric;
-    find_texture_landmarks(ctx, vertex_colours(*m, a.topology, scan_textures()), o.texture_models, o.texture, l);
-    benchmark::DoNotOptimize(l);
-  }
-  set_size_counters(state, *m);
-}
+void BM_Scan_TextureStage(benchmark::State& state) { texture_search(state, true); }
 BENCHMARK(BM_Scan_TextureStage)->Unit(benchmark::kMillisecond);
 
 // ---- the whole detector ------------------------------------------------------
