@@ -37,7 +37,7 @@ echo "demo: $OUT/landmarks.json written"
 echo
 echo "demo: detected vs the sample's reference landmarks"
 "$SYSTEM_PYTHON" scripts/eval_landmarks.py "$OUT/landmarks.json" "$OUT/sample_head.landmarks.json" \
-  --mesh "$OUT/sample_head.obj"
+  --mesh "$OUT/sample_head.obj" --names all
 
 echo
 echo "demo: rendering $OUT/landmarks.png (Blender, Cycles; takes a while)"
@@ -52,6 +52,7 @@ echo "demo: rendering $OUT/landmarks.png (Blender, Cycles; takes a while)"
 echo
 echo "demo: outputs in $ROOT/$OUT/"
 echo "  sample_head.obj, .mtl, sample_head_color.png   the generated head"
+echo "  sample_head_labels.png                        where its lips and brows are painted (train-texture input)"
 echo "  sample_head.landmarks.json                    its reference landmarks"
 echo "  landmarks.json                                the detected landmarks"
 echo "  landmarks.png                                 the render: detected (spheres), reference (white cubes)"
