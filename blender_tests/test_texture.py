@@ -77,6 +77,22 @@ class SampleHeadTextureTest(unittest.TestCase):
                 self.assertIsNotNone(result["landmarks"][n], "%s: %s" % (n, result["reasons"].get(n)))
 
 
+    def test_a_plain_or_random_image_finds_no_lips_or_brows(self):
+        # Colour that says nothing (one flat grey, or pure noise) gives
+        # reasons, not points made up from nothing.
+        module = native.get()
+        vertices, triangles, uvs = api.mesh_io.mesh_arrays(self.head)
+        materials, images, _, _ = api.mesh_io.surface_colour(self.head)
+        rng = np.random.default_rng(0)
+        for fill in (np.full((4, 4, 3), 0.6, np.float32), rng.uniform(0, 1, (256, 256, 3)).astype(np.float32)):
+            result = module.detect_landmarks(vertices, triangles, uvs=uvs, triangle_materials=materials,
+                                             images=[fill for _ in images])
+            self.assertEqual(result["colour"], "texture")
+            for n in helpers.TEXTURE_NAMES:
+                self.assertIsNone(result["landmarks"][n], n)
+                self.assertIn("found", result["reasons"][n], n)
+
+
 class SharedTexturedHeadsTest(unittest.TestCase):
     """ICT heads with painted textures (random skin, lip and brow colours)."""
 
