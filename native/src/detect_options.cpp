@@ -23,6 +23,7 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"ear_min_length", &O::ear_min_length},
       {"hinge_forward", &O::hinge_forward},
       {"hinge_drop", &O::hinge_drop},
+      {"hinge_depth", &O::hinge_depth},
       {"candidate_quantile", &O::candidate_quantile},
       {"gaussian_sign_test", &O::gaussian_sign_test},
       {"flat_angle", &O::flat_angle},

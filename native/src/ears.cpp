@@ -165,11 +165,24 @@ void find_ears(const SearchContext& ctx, Landmarks& out) {
     const Eigen::Vector2d hinge_at(root_at.x() + o.hinge_forward * ctx.unit(), lo - o.hinge_drop * ctx.unit());
     const double snap = 0.03 * ctx.unit();
     // The root is the surface a viewer of that side sees there (the
-    // outermost); the hinge lies in the crease where the lobe meets the
-    // cheek (the deepest below the fitted skull).
+    // outermost). The hinge is where the lobe is attached: seen from the
+    // side it lies in front of and below the lobe, often outside the region
+    // grown from the ear's rim (so all the skin of this side is searched),
+    // and of the surfaces there it is the innermost within hinge_depth of
+    // the outermost: the crease behind a lobe that hangs free, not the
+    // lobe's outer face, and not the mouth's inside further in.
     const auto& rv = region.vertices;
-    const int r = best_near(ctx, rv, root_at, snap, [&](size_t i) { return -side * ctx.local(rv[i]).x(); });
-    const int h_v = best_near(ctx, rv, hinge_at, snap, [&](size_t i) { return h[i]; });
+    auto outward = [&](int v) { return side * ctx.local(v).x(); };
+    const int r = best_near(ctx, rv, root_at, snap, [&](size_t i) { return -outward(rv[i]); });
+    std::vector<int> side_skin;
+    for (int v = 0; v < ctx.analysis.topology.vertex_count(); ++v)
+      if (ctx.analysis.skin[v] && outward(v) > 0 && ctx.local(v).z() < 0) side_skin.push_back(v);
+    const int outer = best_near(ctx, side_skin, hinge_at, snap, [&](size_t i) { return -outward(side_skin[i]); });
+    const double deepest = outer < 0 ? 0 : outward(outer) - o.hinge_depth * ctx.unit();
+    const int h_v = best_near(ctx, side_skin, hinge_at, snap, [&](size_t i) {
+      const double x = outward(side_skin[i]);
+      return x < deepest ? 1e9 : x;
+    });
     const double confidence = std::min(1.0, (hi - lo) / (0.3 * ctx.unit()));
     out[root] = r < 0 ? missing("the ear's front edge was not found") : point_at(ctx.mesh, r, confidence);
     out[hinge] = h_v < 0 ? missing("the ear lobe's attachment was not found") : point_at(ctx.mesh, h_v, confidence);

@@ -61,7 +61,8 @@ struct GeometricOptions {
   double ear_height_share = 0.0; // and at least this share of the ear's greatest height
   double ear_min_length = 0.12;  // an ear is at least this tall
   double hinge_forward = 0.03;   // jaw hinge: this far in front of the ear's front edge,
-  double hinge_drop = 0.03;      // and this far below the ear's lowest point
+  double hinge_drop = 0.03;      // and this far below the ear's lowest point,
+  double hinge_depth = 0.03;     // and up to this far inside the outermost surface there
   // The candidates are the fastest-folding vertices covering the share
   // 1 - candidate_quantile of the region's seen area (paper: normal
   // difference above a threshold; a share adapts it to every mesh's
