@@ -56,12 +56,12 @@ struct GeometricOptions {
   double nose_wing_seed_x = 0.11, nose_wing_seed_y = -0.03, nose_wing_radius = 0.07;
   double nose_wing_low = -0.05, nose_wing_high = 0.02;  // heights (from the tip) where the wing is widest
   double nose_wing_rim = 0.012;  // the wing's rim lies within this of the groove
-  double ear_radius = 0.28;      // region around the ear seed; its outer ring is skull
+  double ear_radius = 0.33;      // region around the ear seed; its outer ring is skull
   double ear_height = 0.03;      // what stands this far out of the skull is ear,
   double ear_height_share = 0.0; // and at least this share of the ear's greatest height
   double ear_min_length = 0.12;  // an ear is at least this tall
   double hinge_forward = 0.03;   // jaw hinge: this far in front of the ear's front edge,
-  double hinge_drop = 0.03;      // and this far below the ear's lowest point,
+  double hinge_drop = 0.01;      // and this far below the ear's lowest point,
   double hinge_depth = 0.03;     // and up to this far inside the outermost surface there
   // The candidates are the fastest-folding vertices covering the share
   // 1 - candidate_quantile of the region's seen area (paper: normal
