@@ -89,7 +89,8 @@ py::dict detect(const DoubleArray& vertices, const IntArray& triangles, const st
                 const std::optional<std::array<double, 3>>& up, const std::optional<std::array<double, 3>>& front,
                 bool refine_pitch, bool traces, bool colours, const std::map<std::string, double>& settings) {
   Mesh mesh = mesh_from_arrays(vertices, triangles, uvs);
-  if (triangle_materials) {
+  // An empty array is "no materials", as read_obj returns for a file without them.
+  if (triangle_materials && triangle_materials->size() > 0) {
     if (triangle_materials->ndim() != 1 || triangle_materials->shape(0) != triangles.shape(0))
       throw InputError("triangle_materials must have one entry per triangle");
     mesh.triangle_material.assign(triangle_materials->data(), triangle_materials->data() + triangles.shape(0));

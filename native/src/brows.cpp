@@ -70,7 +70,7 @@ void find_brows(const TextureContext& ctx, const Landmarks& geometric, Landmarks
     // A stroke of hairs often breaks where they thin: its pieces lie along
     // one line, as an eye opening's do.
     Cluster brow;
-    brow.members = widest_slit(s, cs.clusters);
+    brow.members = widest_slit(s, cs.region, cs.clusters);
     trace(s, side > 0 ? "brow_L" : "brow_R", cs.region, cs.candidates, brow.members);
     // The stroke's long axis in the front view.
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();

@@ -31,6 +31,7 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"merge_distance", &O::merge_distance},
       {"slit_band", &O::slit_band},
       {"slit_gap", &O::slit_gap},
+      {"slit_gap_edges", &O::slit_gap_edges},
       {"face_lean_degrees", &O::face_lean_degrees},
       {"max_pitch_degrees", &O::max_pitch_degrees},
   };

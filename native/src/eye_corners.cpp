@@ -16,7 +16,7 @@ void find_eye_corners(const SearchContext& ctx, Landmarks& out) {
       out[inner] = out[outer] = missing("no eye opening found near the eye seed");
       continue;
     }
-    const std::vector<int> eye = widest_slit(ctx, s.clusters);
+    const std::vector<int> eye = widest_slit(ctx, s.region, s.clusters);
     trace(ctx, side > 0 ? "eye_L" : "eye_R", s.region, s.candidates, eye);
     int in = eye.front(), ou = in;
     for (int v : eye) {

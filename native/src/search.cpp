@@ -67,13 +67,17 @@ std::vector<int> geometric_candidates(const SearchContext& ctx, const GrownRegio
   return out;
 }
 
-std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegion& region,
-                                       const std::vector<int>& candidates) {
+double median_edge(const SearchContext& ctx, const GrownRegion& region) {
   std::vector<double> edges;
   const auto& topo = ctx.analysis.topology;
   for (int v : region.vertices)
     topo.for_each_neighbour(v, [&](int j) { edges.push_back((ctx.mesh.vertices.row(v) - ctx.mesh.vertices.row(j)).norm()); });
-  const double merge = std::max(ctx.options.merge_distance * ctx.unit(), 1.5 * quantile(edges, 0.5));
+  return quantile(edges, 0.5);
+}
+
+std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegion& region,
+                                       const std::vector<int>& candidates) {
+  const double merge = std::max(ctx.options.merge_distance * ctx.unit(), 1.5 * median_edge(ctx, region));
   return cluster_candidates(ctx.mesh.vertices, candidates, merge);
 }
 
@@ -107,7 +111,7 @@ Eigen::Vector2d fit_line(const SearchContext& ctx, const std::vector<int>& membe
 
 }  // namespace
 
-std::vector<int> widest_slit(const SearchContext& ctx, const std::vector<Cluster>& clusters) {
+std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters) {
   if (clusters.empty()) return {};
   size_t best = 0;
   double best_width = -1;
@@ -118,7 +122,8 @@ std::vector<int> widest_slit(const SearchContext& ctx, const std::vector<Cluster
   std::vector<int> slit = clusters[best].members;
   std::vector<char> used(clusters.size(), 0);
   used[best] = 1;
-  const double band = ctx.options.slit_band * ctx.unit(), gap = ctx.options.slit_gap * ctx.unit();
+  const double band = ctx.options.slit_band * ctx.unit();
+  const double gap = std::max(ctx.options.slit_gap * ctx.unit(), ctx.options.slit_gap_edges * median_edge(ctx, region));
   for (bool grew = true; grew;) {
     grew = false;
     const Eigen::Vector2d line = fit_line(ctx, slit);

@@ -77,7 +77,8 @@ struct GeometricOptions {
   // A slit (eye opening, mouth line) may break into several clusters along
   // its length; clusters within `slit_band` of the slit's line and `slit_gap`
   // of its ends are joined to it.
-  double slit_band = 0.03, slit_gap = 0.05;
+  // On a coarse mesh the gap is at least slit_gap_edges of its edges.
+  double slit_band = 0.03, slit_gap = 0.05, slit_gap_edges = 4.0;
   double face_lean_degrees = 12.0;   // the eye line sits this far behind the mouth (pitch normalisation)
   double max_pitch_degrees = 30.0;   // larger pitch corrections are refused
 };

@@ -44,7 +44,12 @@ std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegi
 // The members of the horizontal slit (eye opening, mouth line) among the
 // clusters: the cluster spanning the widest range along the left axis, joined
 // with the clusters lying along its line (see GeometricOptions::slit_band).
-std::vector<int> widest_slit(const SearchContext& ctx, const std::vector<Cluster>& clusters);
+// `region` gives the mesh's resolution there: on a coarse mesh the gap
+// allowed between pieces grows to a few of its edges, since a slit's flat
+// middle there has no vertex that folds at all.
+std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters);
+// The median edge length of the region's vertices.
+double median_edge(const SearchContext& ctx, const GrownRegion& region);
 
 // One front-of-face search (paper fig. 3): the seed at frame-local (x, y)
 // (fractions of the unit), the region grown over the skin within `radius`,
