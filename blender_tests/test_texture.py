@@ -144,6 +144,18 @@ class TrainTextureTest(unittest.TestCase):
             result = json.load(f)
         for n in helpers.TEXTURE_NAMES:
             self.assertIsNotNone(result["landmarks"][n], "%s: %s" % (n, result["reasons"].get(n)))
+        # The same models through the API, on the head imported into Blender.
+        helpers.fresh_scene()
+        head = helpers.import_obj(obj)
+        result = api.detect_landmarks(head, texture_models=models)
+        for n in helpers.TEXTURE_NAMES:
+            self.assertIsNotNone(result["landmarks"][n], "%s: %s" % (n, result["reasons"].get(n)))
+        with self.assertRaises(api.FaceRigError):
+            api.detect_landmarks(head, texture_models=os.path.join(out, "missing.json"))
+        with open(os.path.join(out, "broken.json"), "w") as f:
+            f.write("{}")
+        with self.assertRaises(api.FaceRigError):
+            api.detect_landmarks(head, texture_models=os.path.join(out, "broken.json"))
         # A label file without enough samples is a clear error, not a crash.
         bad = os.path.join(out, "labels.json")
         with open(bad, "w") as f:

@@ -24,7 +24,17 @@ def _vector(v, what):
     return values
 
 
-def detect_landmarks(obj, use_world_space=False, up=None, front=None, use_colour=True):
+def _texture_models(path):
+    if path is None:
+        return None
+    try:
+        with open(path) as f:
+            return f.read()
+    except OSError as e:
+        raise FaceRigError("cannot read the texture models '%s': %s" % (path, e.strerror)) from None
+
+
+def detect_landmarks(obj, use_world_space=False, up=None, front=None, use_colour=True, texture_models=None):
     """Finds the facial landmarks on a head mesh object.
 
     obj: a mesh object (its base mesh is read; modifiers are not applied; the
@@ -36,7 +46,9 @@ def detect_landmarks(obj, use_world_space=False, up=None, front=None, use_colour
     detector find them. use_colour: find lips and brows from the colour of
     the skin (the image feeding each material's Base Color, or the active
     colour attribute); without colour, or when the mesh has none, the 8
-    texture landmarks are None with the reason.
+    texture landmarks are None with the reason. texture_models: the path of
+    a lip and brow model file written by `facerig train-texture` (default:
+    the built-in models).
 
     Returns the landmark dict (see ../shared/data/landmarks.md):
     {"landmarks": {name: {"xyz": [x, y, z], "vertex": i, "confidence": c}
@@ -55,6 +67,7 @@ def detect_landmarks(obj, use_world_space=False, up=None, front=None, use_colour
     try:
         result = module.detect_landmarks(vertices, triangles, uvs=uvs, triangle_materials=materials,
                                          images=images, vertex_colors=vertex_colours,
+                                         texture_models=_texture_models(texture_models),
                                          up=_vector(up, "up"), front=_vector(front, "front"))
     except module.InputError as e:
         raise FaceRigError("'%s': %s" % (obj.name, e)) from None
