@@ -1,0 +1,73 @@
+#pragma once
+// Waters' (1987) muscle models: how one muscle moves the skin. Pure
+// geometry, no landmarks: the rig (a later stage) places the muscles.
+//
+// Every model here is linear in its contraction c (0 = relaxed, 1 = full):
+// the displacement of vertex p is c * d(p), with d fixed by the muscle and
+// the rest pose. So a muscle is stored as its sparse field d (the vertices it
+// reaches and how far each moves at full contraction), which is exactly a
+// shape key, and any mix of contractions is a sparse sum.
+#include <string>
+#include <vector>
+
+#include "facerig/mesh.hpp"
+
+namespace facerig {
+
+// A linear muscle (Waters' vector muscle). It pulls skin towards its bony
+// attachment V1 (origin) along the line to each vertex; only vertices inside
+// the cone of half-angle `zone_angle` around V1->V2 (V2: insertion in the
+// skin) and closer to V1 than `falloff_end` move.
+//   D = |p - V1|, mu = angle(V2 - V1, p - V1)
+//   A = cos(mu / zone_angle * pi/2)                       (angular fall-off)
+//   R = cos((1 - D / falloff_start) * pi/2)          for D < Rs
+//     = cos((D - Rs) / (falloff_end - Rs) * pi/2)    for Rs <= D < Rf
+//   d(p) = strength * |V2 - V1| * A * R * (V1 - p) / D
+// The angular term is the cosine ramp of the issue and of Waters' paper,
+// not the cos(mu) of his code: it reaches zero at the cone's edge, so the
+// moved region has no seam there. `strength` is how far the insertion's
+// neighbourhood moves at full contraction, as a share of the muscle's length.
+struct LinearMuscle {
+  std::string name;
+  Vec3 origin = Vec3::Zero(), insertion = Vec3::UnitX();
+  double zone_angle = 0.5;   // radians
+  double falloff_start = 0;  // Rs, distance from the origin
+  double falloff_end = 0;    // Rf > Rs
+  double strength = 0.15;
+};
+
+// A sphincter (Waters' elliptic muscle): skin inside the ellipse with centre
+// C, semi-axes lx along `axis_x` and ly along `axis_y` (both unit, in the
+// muscle's plane) and within `depth` of that plane is drawn towards the
+// centre in the plane:
+//   x, y = offsets along the axes, r = sqrt(x^2/lx^2 + y^2/ly^2) < 1
+//   d(p) = strength * (1 - r) * -(x axis_x + y axis_y)
+// At full contraction a vertex moves `strength` of the way to the centre,
+// less towards the rim; r = 1 does not move.
+struct SphincterMuscle {
+  std::string name;
+  Vec3 centre = Vec3::Zero(), axis_x = Vec3::UnitX(), axis_y = Vec3::UnitY();
+  double lx = 1, ly = 1;
+  double depth = 1;
+  double strength = 0.3;
+};
+
+// The vertices a muscle reaches and each one's displacement at full
+// contraction.
+struct MuscleField {
+  std::string name;
+  std::vector<int> vertices;
+  std::vector<Vec3> displacement;  // one per vertex
+};
+
+// The fields over the given vertices (`allowed`, when given, limits them: the
+// skin, not the teeth). Throws InputError for a muscle without length or
+// with falloff_end <= falloff_start.
+MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed = nullptr);
+MuscleField sphincter_field(const SphincterMuscle& m, const Points& rest, const std::vector<char>* allowed = nullptr);
+
+// rest + sum_k contractions[k] * fields[k] (contractions: one per field, any
+// real number; 0 leaves the field out). Deterministic: fields are added in order.
+Points apply_fields(const Points& rest, const std::vector<MuscleField>& fields, const std::vector<double>& contractions);
+
+}  // namespace facerig

@@ -1,0 +1,71 @@
+#include "facerig/muscle_models.hpp"
+
+#include <cmath>
+
+namespace facerig {
+
+MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed) {
+  const Vec3 axis = m.insertion - m.origin;
+  const double length = axis.norm();
+  if (!(length > 0)) throw InputError("muscle '" + m.name + "' has no length (origin = insertion)");
+  if (!(m.falloff_end > m.falloff_start) || m.falloff_start <= 0)
+    throw InputError("muscle '" + m.name + "' needs 0 < falloff_start < falloff_end");
+  if (!(m.zone_angle > 0)) throw InputError("muscle '" + m.name + "' needs a zone angle above 0");
+  const Vec3 dir = axis / length;
+  const double cos_zone = std::cos(m.zone_angle);
+  MuscleField f;
+  f.name = m.name;
+  for (Eigen::Index v = 0; v < rest.rows(); ++v) {
+    if (allowed && !(*allowed)[v]) continue;
+    const Vec3 to = rest.row(v).transpose() - m.origin;
+    const double d = to.norm();
+    if (d <= 0 || d >= m.falloff_end) continue;
+    const double c = dir.dot(to) / d;
+    if (c <= cos_zone) continue;  // outside the cone (or behind the origin)
+    const double mu = std::acos(std::min(1.0, c));
+    const double angular = std::cos(mu / m.zone_angle * M_PI / 2);
+    const double radial = d < m.falloff_start ? std::cos((1 - d / m.falloff_start) * M_PI / 2)
+                                              : std::cos((d - m.falloff_start) / (m.falloff_end - m.falloff_start) * M_PI / 2);
+    const double amount = m.strength * length * angular * radial;
+    if (amount <= 0) continue;
+    f.vertices.push_back(static_cast<int>(v));
+    f.displacement.push_back(-amount * to / d);
+  }
+  return f;
+}
+
+MuscleField sphincter_field(const SphincterMuscle& m, const Points& rest, const std::vector<char>* allowed) {
+  if (!(m.lx > 0 && m.ly > 0 && m.depth > 0))
+    throw InputError("sphincter '" + m.name + "' needs positive semi-axes and depth");
+  const Vec3 normal = m.axis_x.cross(m.axis_y).normalized();
+  MuscleField f;
+  f.name = m.name;
+  for (Eigen::Index v = 0; v < rest.rows(); ++v) {
+    if (allowed && !(*allowed)[v]) continue;
+    const Vec3 to = rest.row(v).transpose() - m.centre;
+    if (std::abs(to.dot(normal)) > m.depth) continue;
+    const double x = to.dot(m.axis_x), y = to.dot(m.axis_y);
+    const double r = std::sqrt(x * x / (m.lx * m.lx) + y * y / (m.ly * m.ly));
+    if (r >= 1) continue;
+    f.vertices.push_back(static_cast<int>(v));
+    f.displacement.push_back(-m.strength * (1 - r) * (x * m.axis_x + y * m.axis_y));
+  }
+  return f;
+}
+
+Points apply_fields(const Points& rest, const std::vector<MuscleField>& fields, const std::vector<double>& contractions) {
+  if (contractions.size() != fields.size())
+    throw InputError("one contraction per muscle: got " + std::to_string(contractions.size()) + " for " +
+                     std::to_string(fields.size()) + " muscles");
+  Points out = rest;
+  for (size_t k = 0; k < fields.size(); ++k) {
+    const double c = contractions[k];
+    if (c == 0) continue;
+    if (!std::isfinite(c)) throw InputError("the contraction of '" + fields[k].name + "' is not finite");
+    for (size_t i = 0; i < fields[k].vertices.size(); ++i)
+      out.row(fields[k].vertices[i]) += c * fields[k].displacement[i].transpose();
+  }
+  return out;
+}
+
+}  // namespace facerig

@@ -1,0 +1,115 @@
+// Waters' linear and sphincter muscles: fall-offs, zones, superposition.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "facerig/muscle_models.hpp"
+
+namespace facerig {
+namespace {
+
+Points points(std::initializer_list<Vec3> ps) {
+  Points out(static_cast<Eigen::Index>(ps.size()), 3);
+  Eigen::Index i = 0;
+  for (const Vec3& p : ps) out.row(i++) = p.transpose();
+  return out;
+}
+
+// Origin at 0, insertion at x = 4: length 4; fall-off starts at 3, ends at 5.
+LinearMuscle muscle() {
+  LinearMuscle m;
+  m.name = "test";
+  m.origin = Vec3::Zero();
+  m.insertion = Vec3(4, 0, 0);
+  m.zone_angle = M_PI / 6;
+  m.falloff_start = 3;
+  m.falloff_end = 5;
+  m.strength = 0.1;
+  return m;
+}
+
+// The displacement of the single point p at full contraction (zero when not reached).
+Vec3 moved(const LinearMuscle& m, const Vec3& p) {
+  const MuscleField f = linear_field(m, points({p}));
+  return f.vertices.empty() ? Vec3::Zero() : f.displacement[0];
+}
+
+TEST(LinearMuscle, PullsTowardsTheOriginMostAtTheFalloffStart) {
+  const LinearMuscle m = muscle();
+  // On the axis at D = Rs: A = R = 1, so it moves strength * length = 0.4 towards V1.
+  EXPECT_TRUE(moved(m, {3, 0, 0}).isApprox(Vec3(-0.4, 0, 0), 1e-12));
+  // Half way to Rs: R = cos(pi/4).
+  EXPECT_NEAR(moved(m, {1.5, 0, 0}).norm(), 0.4 * std::cos(M_PI / 4), 1e-12);
+  // Half way from Rs to Rf: R = cos(pi/4).
+  EXPECT_NEAR(moved(m, {4, 0, 0}).norm(), 0.4 * std::cos(M_PI / 4), 1e-12);
+  // Always along (V1 - p).
+  const Vec3 p(3, 0.5, -0.3);
+  const Vec3 d = moved(m, p);
+  EXPECT_NEAR(d.normalized().dot(-p.normalized()), 1.0, 1e-12);
+}
+
+TEST(LinearMuscle, AngularFalloffIsTheCosineRampOfTheZone) {
+  const LinearMuscle m = muscle();
+  // At D = Rs and mu = zone / 2: A = cos(pi / 4).
+  const double mu = m.zone_angle / 2;
+  EXPECT_NEAR(moved(m, 3 * Vec3(std::cos(mu), std::sin(mu), 0)).norm(), 0.4 * std::cos(M_PI / 4), 1e-12);
+  // Nearly at the cone's edge and at Rf the movement fades to nothing: no seam.
+  const double edge = m.zone_angle * 0.999;
+  EXPECT_LT(moved(m, 3 * Vec3(std::cos(edge), 0, std::sin(edge))).norm(), 1e-3);
+  EXPECT_LT(moved(m, {4.999, 0, 0}).norm(), 1e-3);
+}
+
+TEST(LinearMuscle, OnlyItsZoneMoves) {
+  const LinearMuscle m = muscle();
+  const Points rest = points({{3, 0, 0}, {3, 3, 0}, {6, 0, 0}, {-3, 0, 0}, {0, 0, 0}});
+  const MuscleField f = linear_field(m, rest);
+  ASSERT_EQ(f.vertices, std::vector<int>({0}));  // off the cone, beyond Rf, behind V1, at V1
+  const std::vector<char> none(5, 0);
+  EXPECT_TRUE(linear_field(m, rest, &none).vertices.empty());
+}
+
+TEST(LinearMuscle, RefusesMusclesWithoutAShape) {
+  LinearMuscle m = muscle();
+  m.insertion = m.origin;
+  EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
+  m = muscle();
+  m.falloff_end = m.falloff_start;
+  EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
+}
+
+TEST(SphincterMuscle, DrawsTheEllipseTowardsItsCentre) {
+  SphincterMuscle s;
+  s.name = "oris";
+  s.centre = Vec3(1, 1, 0);
+  s.lx = 2;
+  s.ly = 1;
+  s.depth = 0.5;
+  s.strength = 0.3;
+  const Points rest = points({{1, 1, 0}, {2, 1, 0}, {1, 1.5, 0.2}, {3.5, 1, 0}, {2, 1, 0.8}});
+  const MuscleField f = sphincter_field(s, rest);
+  ASSERT_EQ(f.vertices, std::vector<int>({0, 1, 2}));  // outside the ellipse and off the plane stay
+  EXPECT_TRUE(f.displacement[0].isZero());              // the centre stays
+  // (1, 0) from the centre: r = 0.5, moves 0.3 * 0.5 * 1 towards it.
+  EXPECT_TRUE(f.displacement[1].isApprox(Vec3(-0.15, 0, 0), 1e-12));
+  // (0, 0.5): r = 0.5, in-plane only (the 0.2 off the plane is not pulled).
+  EXPECT_TRUE(f.displacement[2].isApprox(Vec3(0, -0.075, 0), 1e-12));
+}
+
+TEST(MuscleFields, ContractionsAddLinearlyAndInOrder) {
+  const LinearMuscle m = muscle();
+  SphincterMuscle s;
+  s.centre = Vec3(3, 0, 0);
+  s.lx = s.ly = 1;
+  const Points rest = points({{3, 0.5, 0}, {9, 9, 9}});
+  const std::vector<MuscleField> fields = {linear_field(m, rest), sphincter_field(s, rest)};
+  const Points both = apply_fields(rest, fields, {0.5, 1.0});
+  const Vec3 expected = rest.row(0).transpose() + 0.5 * fields[0].displacement[0] + fields[1].displacement[0];
+  EXPECT_TRUE(both.row(0).transpose().isApprox(expected, 1e-12));
+  EXPECT_TRUE(both.row(1).isApprox(rest.row(1)));  // reached by neither
+  EXPECT_TRUE(apply_fields(rest, fields, {0, 0}).isApprox(rest));
+  EXPECT_THROW(apply_fields(rest, fields, {1.0}), InputError);
+  EXPECT_THROW(apply_fields(rest, fields, {std::nan(""), 0}), InputError);
+}
+
+}  // namespace
+}  // namespace facerig
