@@ -1,0 +1,202 @@
+// Where each muscle goes. Positions are worked out in the head frame
+// (left, up, front from the nose tip) with side = +1 for the subject's left,
+// and every offset is a fraction of the head's width W: a muscle's origin
+// sits on bone, a little under the skin (behind it, "depth"), its insertion
+// in the skin at a landmark. Zone angles are in degrees; `share` is the fall-
+// off start as a share of the muscle's length (the paper's c), `reach` the
+// fall-off end, `strength` how far the skin near the fall-off start moves at
+// full contraction, as a share of the length. The values come from the
+// anatomy atlases' muscle paths scaled to the landmarks, not from a fit.
+#include "facerig/face_muscles.hpp"
+
+#include <cmath>
+
+namespace facerig {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kBone = 0.03;  // origins lie this far (in W) under the skin
+
+Vec3 lerp(const Vec3& a, const Vec3& b, double t) { return a + t * (b - a); }
+
+// The landmarks in frame-local coordinates, estimated where missing.
+class Face {
+ public:
+  Face(const Landmarks& l, const HeadFrame& f, std::vector<std::string>& estimated)
+      : l_(l), f_(f), w_(f.width), estimated_(estimated) {
+    for (Landmark k : {Landmark::eye_inner_L, Landmark::eye_inner_R, Landmark::eye_outer_L, Landmark::eye_outer_R,
+                       Landmark::mouth_corner_L, Landmark::mouth_corner_R})
+      if (!l[k].found)
+        throw InputError(std::string("the muscles need the eye and mouth corners; ") + landmark_name(k) +
+                         " is missing: " + l[k].reason);
+  }
+  double w() const { return w_; }
+  Vec3 offset(int side, double x, double y, double z) const { return w_ * Vec3(side * x, y, z); }
+  Vec3 get(Landmark k) const { return f_.local(l_[k].position); }
+  Vec3 eye_inner(int s) const { return get(s > 0 ? Landmark::eye_inner_L : Landmark::eye_inner_R); }
+  Vec3 eye_outer(int s) const { return get(s > 0 ? Landmark::eye_outer_L : Landmark::eye_outer_R); }
+  Vec3 eye_centre(int s) const { return 0.5 * (eye_inner(s) + eye_outer(s)); }
+  Vec3 mouth(int s) const { return get(s > 0 ? Landmark::mouth_corner_L : Landmark::mouth_corner_R); }
+  Vec3 mouth_centre() const { return 0.5 * (mouth(1) + mouth(-1)); }
+  Vec3 nose_tip() const { return get(Landmark::nose_tip); }
+  // Estimates follow the "three courts, five eyes" proportions of the search.
+  Vec3 ear_root(int s) const {
+    return or_else(s > 0 ? Landmark::ear_root_L : Landmark::ear_root_R, offset(s, 0.47, 0.0, -0.55),
+                   "at the side of the head, level with the nose tip");
+  }
+  Vec3 nose_wing(int s) const {
+    return or_else(s > 0 ? Landmark::nose_wing_L : Landmark::nose_wing_R, offset(s, 0.12, -0.03, -0.08),
+                   "beside the nose tip");
+  }
+  Vec3 brow_inner(int s) const {
+    return or_else(s > 0 ? Landmark::brow_inner_L : Landmark::brow_inner_R, eye_inner(s) + offset(s, 0, 0.08, 0.02),
+                   "above the inner eye corner");
+  }
+  Vec3 brow_outer(int s) const {
+    return or_else(s > 0 ? Landmark::brow_outer_L : Landmark::brow_outer_R, eye_outer(s) + offset(s, 0.02, 0.07, 0),
+                   "above the outer eye corner");
+  }
+  Vec3 lip_upper() const {
+    return or_else(Landmark::lip_upper_center, mouth_centre() + offset(1, 0, 0.04, 0.03), "above the mouth's centre");
+  }
+  Vec3 lip_lower() const {
+    return or_else(Landmark::lip_lower_center, mouth_centre() + offset(1, 0, -0.05, 0.02), "below the mouth's centre");
+  }
+  Vec3 world(const Vec3& local) const { return f_.world(local); }
+
+ private:
+  Vec3 or_else(Landmark k, const Vec3& estimate, const char* how) const {
+    if (l_[k].found) return get(k);
+    const std::string line = std::string(landmark_name(k)) + ": estimated " + how;
+    bool known = false;
+    for (const auto& e : estimated_) known |= e == line;
+    if (!known) estimated_.push_back(line);
+    return estimate;
+  }
+  const Landmarks& l_;
+  const HeadFrame& f_;
+  double w_;
+  std::vector<std::string>& estimated_;
+};
+
+struct Shape {
+  double zone_degrees, share, reach, strength;
+};
+
+LinearMuscle linear(const Face& face, const std::string& name, const Vec3& origin, const Vec3& insertion,
+                    const Shape& s) {
+  LinearMuscle m;
+  m.name = name;
+  m.origin = face.world(origin);
+  m.insertion = face.world(insertion);
+  const double length = (m.insertion - m.origin).norm();
+  m.zone_angle = s.zone_degrees * kDeg;
+  m.falloff_start = s.share * length;
+  m.falloff_end = s.reach * length;
+  m.strength = s.strength;
+  return m;
+}
+
+// Under the skin: pushed back by kBone along the frame's front.
+Vec3 on_bone(const Face& face, const Vec3& p) { return p - Vec3(0, 0, kBone * face.w()); }
+
+void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
+  const std::string side = s > 0 ? "_L" : "_R";
+  auto add = [&](const char* name, const Vec3& origin, const Vec3& insertion, const Shape& shape) {
+    out.push_back(linear(face, name + side, on_bone(face, origin), insertion, shape));
+  };
+  const Vec3 mouth = face.mouth(s), up = face.lip_upper(), low = face.lip_lower();
+  const Vec3 ear = face.ear_root(s), wing = face.nose_wing(s);
+  const Vec3 bi = face.brow_inner(s), bo = face.brow_outer(s), bm = 0.5 * (bi + bo);
+  // Zygomatic major (paper 3.1): ear root to mouth corner, its cone bounded
+  // by the nose wing. The paper's c: the skin moves most three quarters of
+  // the way to the corner.
+  // (Angles from the muscle's own origin, on the bone: the cone's apex.)
+  const Vec3 apex = on_bone(face, ear), to_corner = mouth - apex, to_wing = wing - apex;
+  const double omega = std::acos(std::clamp(to_corner.normalized().dot(to_wing.normalized()), -1.0, 1.0)) / kDeg;
+  add("zygomatic_major", ear, mouth, {std::clamp(omega, 5.0, 40.0), 0.75, 1.15, 0.15});
+  // Zygomatic minor: from the cheekbone below the outer eye to the upper lip's outer third.
+  add("zygomatic_minor", lerp(ear, face.eye_outer(s), 0.55) + face.offset(s, 0, -0.10, 0), lerp(mouth, up, 0.35),
+      {20, 0.7, 1.15, 0.12});
+  // Levator labii superioris: from below the eye (infraorbital margin) to the upper lip.
+  add("levator_labii_superioris", face.eye_centre(s) + face.offset(s, 0, -0.07, 0), lerp(up, mouth, 0.4),
+      {20, 0.7, 1.15, 0.12});
+  // Its alaeque nasi part: beside the nose bridge down to the wing (and the lip beneath).
+  add("levator_labii_alaeque_nasi", face.eye_inner(s) + face.offset(s, -0.01, -0.03, 0), wing, {18, 0.7, 1.3, 0.12});
+  // Nasalis (paper: from the nose wing and tip): across the side of the nose.
+  add("nasalis", wing + face.offset(s, 0.03, -0.01, 0), lerp(wing, face.nose_tip(), 0.5) + face.offset(s, 0, 0.03, 0),
+      {25, 0.6, 1.2, 0.10});
+  // Risorius: from the cheek's side at mouth height (the masseter's fascia).
+  add("risorius", mouth + face.offset(s, 0.22, 0, -0.12), mouth, {15, 0.75, 1.15, 0.15});
+  // Buccinator: shorter and deeper, along the cheek to the corner.
+  add("buccinator", mouth + face.offset(s, 0.12, 0, -0.10), mouth, {12, 0.7, 1.1, 0.10});
+  // Depressor anguli oris: from the jaw's edge below the corner.
+  add("depressor_anguli_oris", mouth + face.offset(s, 0.05, -0.17, 0), mouth, {18, 0.75, 1.15, 0.15});
+  // Depressor labii inferioris: from the jaw below the lower lip's outer part.
+  const Vec3 lower_third = lerp(low, mouth, 0.4);
+  add("depressor_labii_inferioris", lower_third + face.offset(s, 0, -0.13, 0), lower_third, {18, 0.7, 1.15, 0.12});
+  // Mentalis: from the chin up into the skin below the lower lip.
+  add("mentalis", low + face.offset(s, 0.03, -0.14, -0.01), low + face.offset(s, 0.03, -0.06, 0), {25, 0.6, 1.3, 0.10});
+  // Frontalis: from the scalp's aponeurosis high on the forehead down to the
+  // brow; inner, middle (major) and outer bellies, and a secondary one that
+  // lifts the forehead's skin above the brow between inner and middle.
+  const Shape brow_lift{15, 0.8, 1.15, 0.12};
+  add("frontalis_inner", bi + face.offset(s, 0, 0.28, -0.03), bi, brow_lift);
+  add("frontalis_major", bm + face.offset(s, 0, 0.28, -0.03), bm, brow_lift);
+  add("frontalis_outer", bo + face.offset(s, -0.02, 0.26, -0.03), bo, brow_lift);
+  const Vec3 between = lerp(bi, bm, 0.5);
+  add("frontalis_secondary", between + face.offset(s, 0, 0.20, -0.02), between + face.offset(s, 0, 0.04, 0),
+      {20, 0.7, 1.2, 0.10});
+  // Corrugator: from the bone at the nose's root, medial to and below the
+  // inner brow, to the brow's inner half: draws the brows together and down.
+  const Vec3 root(s * 0.02 * face.w(), bi.y() - 0.03 * face.w(), bi.z());
+  add("corrugator", root, lerp(bi, bm, 0.6), {15, 0.75, 1.1, 0.12});
+}
+
+SphincterMuscle sphincter(const Face& face, const std::string& name, const Vec3& centre, const Vec3& across,
+                          const Vec3& towards_y, double lx, double ly, double depth, double strength) {
+  SphincterMuscle m;
+  m.name = name;
+  m.centre = face.world(centre);
+  const Vec3 x_axis = (face.world(centre + across) - m.centre).normalized();
+  Vec3 y_axis = face.world(centre + towards_y) - m.centre;
+  y_axis = (y_axis - y_axis.dot(x_axis) * x_axis).normalized();
+  m.axis_x = x_axis;
+  m.axis_y = y_axis;
+  m.lx = lx;
+  m.ly = ly;
+  m.depth = depth;
+  m.strength = strength;
+  return m;
+}
+
+}  // namespace
+
+FaceMuscles place_face_muscles(const Landmarks& landmarks, const HeadFrame& f) {
+  FaceMuscles out;
+  const Face face(landmarks, f, out.estimated);
+  for (int s : {+1, -1}) add_side(face, s, out.linear);
+  // Procerus, on the midline: from the nose bridge up into the skin between
+  // the brows (it lowers the glabella: anger, disgust).
+  const Vec3 bridge(0, face.eye_inner(1).y() - 0.01 * face.w(), 0.5 * (face.eye_inner(1).z() + face.eye_inner(-1).z()));
+  const Vec3 glabella(0, 0.5 * (face.brow_inner(1).y() + face.brow_inner(-1).y()) + 0.02 * face.w(), bridge.z());
+  out.linear.push_back(linear(face, "procerus", on_bone(face, bridge), glabella, {20, 0.7, 1.15, 0.10}));
+  // Orbicularis oris (paper 3.2): centre between the mouth corners, lx half
+  // their distance, ly to the upper lip's centre; widened by 1.3, or the
+  // lips' own outer border (which lies on the ellipse) would not move.
+  const Vec3 c = face.mouth_centre();
+  const double half = 0.5 * (face.mouth(1) - face.mouth(-1)).norm();
+  out.sphincters.push_back(sphincter(face, "orbicularis_oris", c, face.mouth(1) - c, face.lip_upper() - c, 1.3 * half,
+                                     1.3 * (face.lip_upper() - c).norm(), 0.08 * face.w(), 0.3));
+  // Orbicularis oculi: around each eye, out to the brow and the cheek.
+  for (int s : {+1, -1}) {
+    const Vec3 e = face.eye_centre(s);
+    const double lx = 0.8 * (face.eye_outer(s) - face.eye_inner(s)).norm();
+    out.sphincters.push_back(sphincter(face, s > 0 ? "orbicularis_oculi_L" : "orbicularis_oculi_R", e,
+                                       face.eye_outer(s) - e, Vec3(0, face.w(), 0), lx, 0.75 * lx, 0.06 * face.w(),
+                                       0.25));
+  }
+  return out;
+}
+
+}  // namespace facerig

@@ -1,0 +1,132 @@
+// Muscles placed from landmarks: the paper's rules, symmetry, scale.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "facerig/face_muscles.hpp"
+
+namespace facerig {
+namespace {
+
+// A symmetric face in a frame with left +X, up +Y, front +Z, width 16 cm:
+// landmark positions (left side; the right side mirrors x).
+Landmarks face_landmarks(double scale = 1.0, bool ears = true) {
+  const std::map<Landmark, Vec3> left = {
+      {Landmark::mouth_corner_L, {2.4, -3.8, -1.6}}, {Landmark::eye_outer_L, {4.4, 3.2, -2.2}},
+      {Landmark::eye_inner_L, {1.5, 3.1, -1.4}},     {Landmark::nose_wing_L, {1.7, -0.6, -1.5}},
+      {Landmark::ear_root_L, {7.4, 0.6, -8.5}},      {Landmark::jaw_hinge_L, {7.0, -2.0, -8.0}},
+      {Landmark::brow_inner_L, {1.3, 4.4, -1.0}},    {Landmark::brow_outer_L, {5.0, 4.6, -2.6}},
+      {Landmark::lip_corner_L, {2.4, -3.8, -1.6}}};
+  Landmarks l;
+  auto set = [&](Landmark k, const Vec3& p) {
+    l[k].found = true;
+    l[k].position = scale * p;
+  };
+  for (const auto& [k, p] : left) {
+    if (!ears && (k == Landmark::ear_root_L || k == Landmark::jaw_hinge_L)) continue;
+    set(k, p);
+    set(static_cast<Landmark>(static_cast<int>(k) + 1), Vec3(-p.x(), p.y(), p.z()));  // every _R follows its _L
+  }
+  set(Landmark::nose_tip, Vec3::Zero());
+  set(Landmark::lip_upper_center, {0, -3.2, -0.6});
+  set(Landmark::lip_lower_center, {0, -4.6, -0.9});
+  return l;
+}
+
+HeadFrame frame(double scale = 1.0) {
+  HeadFrame f;
+  f.width = 16 * scale;
+  return f;
+}
+
+TEST(FaceMuscles, ThirtyOneLinearAndThreeSphinctersNamedBySide) {
+  const FaceMuscles m = place_face_muscles(face_landmarks(), frame());
+  EXPECT_EQ(m.linear.size(), 31u);
+  EXPECT_EQ(m.sphincters.size(), 3u);
+  EXPECT_TRUE(m.estimated.empty());
+  std::set<std::string> names;
+  for (const auto& x : m.linear) names.insert(x.name);
+  for (const auto& x : m.sphincters) names.insert(x.name);
+  EXPECT_EQ(names.size(), 34u);  // no two alike
+  for (const char* n : {"zygomatic_major_L", "zygomatic_major_R", "frontalis_inner_L", "corrugator_R", "mentalis_L",
+                        "procerus", "orbicularis_oris", "orbicularis_oculi_L", "orbicularis_oculi_R"})
+    EXPECT_TRUE(names.count(n)) << n;
+}
+
+TEST(FaceMuscles, LeftAndRightMirrorEachOther) {
+  const FaceMuscles m = place_face_muscles(face_landmarks(), frame());
+  std::map<std::string, const LinearMuscle*> by_name;
+  for (const auto& x : m.linear) by_name[x.name] = &x;
+  auto mirror = [](const Vec3& p) { return Vec3(-p.x(), p.y(), p.z()); };
+  int pairs = 0;
+  for (const auto& x : m.linear) {
+    if (x.name.size() < 2 || x.name.substr(x.name.size() - 2) != "_L") continue;
+    const LinearMuscle& r = *by_name.at(x.name.substr(0, x.name.size() - 2) + "_R");
+    EXPECT_TRUE(mirror(x.origin).isApprox(r.origin, 1e-12)) << x.name;
+    EXPECT_TRUE(mirror(x.insertion).isApprox(r.insertion, 1e-12)) << x.name;
+    EXPECT_NEAR(x.zone_angle, r.zone_angle, 1e-12) << x.name;
+    ++pairs;
+  }
+  EXPECT_EQ(pairs, 15);
+}
+
+TEST(FaceMuscles, ZygomaticMajorFollowsThePaper) {
+  const Landmarks l = face_landmarks();
+  const FaceMuscles m = place_face_muscles(l, frame());
+  const LinearMuscle& z = m.linear.front();
+  ASSERT_EQ(z.name, "zygomatic_major_L");
+  // From the ear root (on the bone, a little under the skin) to the mouth corner.
+  EXPECT_LT((z.origin - l[Landmark::ear_root_L].position).norm(), 0.05 * 16);
+  EXPECT_TRUE(z.insertion.isApprox(l[Landmark::mouth_corner_L].position));
+  // The cone reaches the nose wing: its angle is the wing's angle from the muscle.
+  const Vec3 a = (z.insertion - z.origin).normalized(), b = (l[Landmark::nose_wing_L].position - z.origin).normalized();
+  EXPECT_NEAR(z.zone_angle, std::acos(a.dot(b)), 1e-9);
+  // Fall-off from c = 0.75 of the length; the corner itself moves towards the ear.
+  const double length = (z.insertion - z.origin).norm();
+  EXPECT_NEAR(z.falloff_start, 0.75 * length, 1e-9);
+  Points at(1, 3);
+  at.row(0) = z.insertion.transpose();
+  const MuscleField f = linear_field(z, at);
+  ASSERT_EQ(f.vertices.size(), 1u);
+  EXPECT_GT(f.displacement[0].dot(z.origin - z.insertion), 0);
+}
+
+TEST(FaceMuscles, OrbicularisOrisSpansTheMouth) {
+  const Landmarks l = face_landmarks();
+  const FaceMuscles m = place_face_muscles(l, frame());
+  const SphincterMuscle& o = m.sphincters.front();
+  ASSERT_EQ(o.name, "orbicularis_oris");
+  const Vec3 c = 0.5 * (l[Landmark::mouth_corner_L].position + l[Landmark::mouth_corner_R].position);
+  EXPECT_TRUE(o.centre.isApprox(c));
+  EXPECT_NEAR(o.lx, 1.3 * 2.4, 1e-9);
+  EXPECT_NEAR(o.ly, 1.3 * (l[Landmark::lip_upper_center].position - c).norm(), 1e-9);
+  EXPECT_NEAR(std::abs(o.axis_x.x()), 1.0, 1e-12);
+  EXPECT_NEAR(o.axis_x.dot(o.axis_y), 0.0, 1e-12);
+}
+
+TEST(FaceMuscles, EverythingScalesWithTheHead) {
+  const FaceMuscles a = place_face_muscles(face_landmarks(1.0), frame(1.0));
+  const FaceMuscles b = place_face_muscles(face_landmarks(10.0), frame(10.0));
+  for (size_t i = 0; i < a.linear.size(); ++i) {
+    EXPECT_TRUE((10.0 * a.linear[i].origin).isApprox(b.linear[i].origin, 1e-9)) << a.linear[i].name;
+    EXPECT_NEAR(10.0 * a.linear[i].falloff_end, b.linear[i].falloff_end, 1e-9);
+    EXPECT_NEAR(a.linear[i].zone_angle, b.linear[i].zone_angle, 1e-12);
+    EXPECT_EQ(a.linear[i].strength, b.linear[i].strength);
+  }
+}
+
+TEST(FaceMuscles, MissingEarsAreEstimatedMissingEyesAreRefused) {
+  const FaceMuscles m = place_face_muscles(face_landmarks(1.0, false), frame());
+  EXPECT_EQ(m.linear.size(), 31u);
+  ASSERT_EQ(m.estimated.size(), 2u);  // each ear root, once
+  EXPECT_NE(m.estimated[0].find("ear_root"), std::string::npos);
+  Landmarks l = face_landmarks();
+  l[Landmark::eye_outer_R].found = false;
+  l[Landmark::eye_outer_R].reason = "no eye opening found near the eye seed";
+  EXPECT_THROW(place_face_muscles(l, frame()), InputError);
+}
+
+}  // namespace
+}  // namespace facerig
