@@ -8,6 +8,7 @@
 #include "facerig/geometry.hpp"
 #include "facerig/landmarks.hpp"
 #include "facerig/landmarks_json.hpp"
+#include "facerig/muscle_rig.hpp"
 #include "facerig/obj_reader.hpp"
 #include "facerig/texture.hpp"
 
@@ -187,6 +188,48 @@ py::dict read_obj_file(const std::string& path, bool load_images) {
   return out;
 }
 
+Vec3 vec3(const py::handle& h) {
+  const auto v = h.cast<std::array<double, 3>>();
+  return {v[0], v[1], v[2]};
+}
+
+// The muscles of a head from a detect_landmarks result (its landmarks and frame).
+py::dict muscle_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection) {
+  const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
+  validate(mesh);
+  Landmarks l;
+  const py::dict points = detection["landmarks"].cast<py::dict>();
+  for (int i = 0; i < kLandmarkCount; ++i) {
+    const char* name = landmark_name(static_cast<Landmark>(i));
+    if (!points.contains(name) || points[name].is_none()) continue;
+    l.points[i].found = true;
+    l.points[i].position = vec3(points[name]["xyz"]);
+  }
+  const py::dict fr = detection["frame"].cast<py::dict>();
+  HeadFrame f;
+  f.left = vec3(fr["left"]);
+  f.up = vec3(fr["up"]);
+  f.front = vec3(fr["front"]);
+  f.nose = vec3(fr["nose_tip"]);
+  f.width = fr["width"].cast<double>();
+  const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
+  const MuscleRig rig = build_muscle_rig(mesh, largest_part_mask(mesh, topo), l, f);
+  py::list fields;
+  for (const MuscleField& m : rig.fields) {
+    py::dict item;
+    item["name"] = m.name;
+    item["vertices"] = int_array(m.vertices);
+    Points d(static_cast<Eigen::Index>(m.displacement.size()), 3);
+    for (size_t i = 0; i < m.displacement.size(); ++i) d.row(static_cast<Eigen::Index>(i)) = m.displacement[i].transpose();
+    item["displacement"] = d;
+    fields.append(item);
+  }
+  py::dict out;
+  out["fields"] = fields;
+  out["estimated"] = rig.muscles.estimated;
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(facerig_native, m) {
@@ -208,6 +251,9 @@ PYBIND11_MODULE(facerig_native, m) {
         "histogram-equalised Gaussian curvature, connected part and boundary flags.");
   m.def("read_obj", &read_obj_file, py::arg("path"), py::arg("load_images") = false,
         "Read an OBJ file (OpenMesh) into arrays; load_images=True also decodes the materials' images.");
+  m.def("muscle_rig", &muscle_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
+        "The face's muscles from a detect_landmarks result: {'fields': [{'name', 'vertices' (K,) int,\n"
+        "'displacement' (K,3) at full contraction}], 'estimated': [landmarks the placement had to estimate]}.");
   m.def("landmark_names", [] {
     std::vector<std::string> names;
     for (int i = 0; i < kLandmarkCount; ++i) names.emplace_back(landmark_name(static_cast<Landmark>(i)));

@@ -177,9 +177,12 @@ FaceMuscles place_face_muscles(const Landmarks& landmarks, const HeadFrame& f) {
   const Face face(landmarks, f, out.estimated);
   for (int s : {+1, -1}) add_side(face, s, out.linear);
   // Procerus, on the midline: from the nose bridge up into the skin between
-  // the brows (it lowers the glabella: anger, disgust).
-  const Vec3 bridge(0, face.eye_inner(1).y() - 0.01 * face.w(), 0.5 * (face.eye_inner(1).z() + face.eye_inner(-1).z()));
-  const Vec3 glabella(0, 0.5 * (face.brow_inner(1).y() + face.brow_inner(-1).y()) + 0.02 * face.w(), bridge.z());
+  // the brows (it lowers the glabella: anger, disgust). The midline skin
+  // there stands about 0.03 W in front of the brows' inner ends (the
+  // landmarks nearest it), the bridge's bone a little behind that.
+  const Vec3 brows = 0.5 * (face.brow_inner(1) + face.brow_inner(-1));
+  const Vec3 bridge(0, face.eye_inner(1).y() - 0.01 * face.w(), brows.z() + 0.03 * face.w());
+  const Vec3 glabella(0, brows.y() + 0.02 * face.w(), brows.z() + 0.03 * face.w());
   out.linear.push_back(linear(face, "procerus", on_bone(face, bridge), glabella, {20, 0.7, 1.15, 0.10}));
   // Orbicularis oris (paper 3.2): centre between the mouth corners, lx half
   // their distance, ly to the upper lip's centre; widened by 1.3, or the

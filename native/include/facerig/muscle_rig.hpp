@@ -1,0 +1,21 @@
+#pragma once
+// The muscles of a head and what each does to its skin at full contraction.
+#include <vector>
+
+#include "facerig/face_muscles.hpp"
+
+namespace facerig {
+
+struct MuscleRig {
+  FaceMuscles muscles;
+  std::vector<MuscleField> fields;  // the linear muscles', then the sphincters', in FaceMuscles' order
+};
+
+// Places the muscles (place_face_muscles) and works out their fields over
+// the skin vertices (`skin`: the head's largest part; teeth, eyeballs and
+// other parts do not follow the muscles). Throws InputError as
+// place_face_muscles does.
+MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, const Landmarks& landmarks,
+                           const HeadFrame& frame);
+
+}  // namespace facerig
