@@ -114,7 +114,7 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // (Angles from the muscle's own origin, on the bone: the cone's apex.)
   const Vec3 apex = on_bone(face, ear), to_corner = mouth - apex, to_wing = wing - apex;
   const double omega = std::acos(std::clamp(to_corner.normalized().dot(to_wing.normalized()), -1.0, 1.0)) / kDeg;
-  add("zygomatic_major", ear, mouth, {std::clamp(omega, 5.0, 40.0), 0.75, 1.15, 0.15});
+  add("zygomatic_major", ear, mouth, {std::clamp(omega, 5.0, 40.0), 0.75, 1.15, 0.10});
   // Zygomatic minor: from the cheekbone below the outer eye to the upper lip's outer third.
   add("zygomatic_minor", lerp(ear, face.eye_outer(s), 0.55) + face.offset(s, 0, -0.10, 0), lerp(mouth, up, 0.35),
       {20, 0.7, 1.15, 0.12});
@@ -136,11 +136,13 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   const Vec3 lower_third = lerp(low, mouth, 0.4);
   add("depressor_labii_inferioris", lower_third + face.offset(s, 0, -0.13, 0), lower_third, {18, 0.7, 1.15, 0.12});
   // Mentalis: from the chin up into the skin below the lower lip.
-  add("mentalis", low + face.offset(s, 0.03, -0.14, -0.01), low + face.offset(s, 0.03, -0.06, 0), {25, 0.6, 1.3, 0.10});
+  add("mentalis", low + face.offset(s, 0.03, -0.14, -0.01), low + face.offset(s, 0.03, -0.06, 0), {35, 0.6, 1.4, 0.10});
   // Frontalis: from the scalp's aponeurosis high on the forehead down to the
   // brow; inner, middle (major) and outer bellies, and a secondary one that
   // lifts the forehead's skin above the brow between inner and middle.
-  const Shape brow_lift{15, 0.8, 1.15, 0.12};
+  // Wide cones: the bellies overlap into one sheet, so the brow rises as a
+  // whole instead of in three kinks.
+  const Shape brow_lift{30, 0.8, 1.15, 0.10};
   add("frontalis_inner", bi + face.offset(s, 0, 0.28, -0.03), bi, brow_lift);
   add("frontalis_major", bm + face.offset(s, 0, 0.28, -0.03), bm, brow_lift);
   add("frontalis_outer", bo + face.offset(s, -0.02, 0.26, -0.03), bo, brow_lift);
@@ -150,7 +152,7 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // Corrugator: from the bone at the nose's root, medial to and below the
   // inner brow, to the brow's inner half: draws the brows together and down.
   const Vec3 root(s * 0.02 * face.w(), bi.y() - 0.03 * face.w(), bi.z());
-  add("corrugator", root, lerp(bi, bm, 0.6), {15, 0.75, 1.1, 0.12});
+  add("corrugator", root, lerp(bi, bm, 0.6), {30, 0.7, 1.3, 0.12});
 }
 
 SphincterMuscle sphincter(const Face& face, const std::string& name, const Vec3& centre, const Vec3& across,
