@@ -23,9 +23,9 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
     const double c = dir.dot(to) / d;
     if (c <= cos_zone) continue;  // outside the cone (or behind the origin)
     const double mu = std::acos(std::min(1.0, c));
-    const double angular = std::cos(mu / m.zone_angle * M_PI / 2);
+    const double angular = 0.5 * (1 + std::cos(M_PI * mu / m.zone_angle));
     const double radial = d < m.falloff_start ? std::cos((1 - d / m.falloff_start) * M_PI / 2)
-                                              : std::cos((d - m.falloff_start) / (m.falloff_end - m.falloff_start) * M_PI / 2);
+                                              : 0.5 * (1 + std::cos(M_PI * (d - m.falloff_start) / (m.falloff_end - m.falloff_start)));
     const double amount = m.strength * length * angular * radial;
     if (amount <= 0) continue;
     f.vertices.push_back(static_cast<int>(v));

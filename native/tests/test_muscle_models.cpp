@@ -40,23 +40,32 @@ TEST(LinearMuscle, PullsTowardsTheOriginMostAtTheFalloffStart) {
   EXPECT_TRUE(moved(m, {3, 0, 0}).isApprox(Vec3(-0.4, 0, 0), 1e-12));
   // Half way to Rs: R = cos(pi/4).
   EXPECT_NEAR(moved(m, {1.5, 0, 0}).norm(), 0.4 * std::cos(M_PI / 4), 1e-12);
-  // Half way from Rs to Rf: R = cos(pi/4).
-  EXPECT_NEAR(moved(m, {4, 0, 0}).norm(), 0.4 * std::cos(M_PI / 4), 1e-12);
+  // Half way from Rs to Rf: the raised cosine is at one half.
+  EXPECT_NEAR(moved(m, {4, 0, 0}).norm(), 0.4 * 0.5, 1e-12);
   // Always along (V1 - p).
   const Vec3 p(3, 0.5, -0.3);
   const Vec3 d = moved(m, p);
   EXPECT_NEAR(d.normalized().dot(-p.normalized()), 1.0, 1e-12);
 }
 
-TEST(LinearMuscle, AngularFalloffIsTheCosineRampOfTheZone) {
+TEST(LinearMuscle, OuterFalloffsAreRaisedCosinesThatMeetZeroFlat) {
   const LinearMuscle m = muscle();
-  // At D = Rs and mu = zone / 2: A = cos(pi / 4).
+  // At D = Rs and mu = zone / 2: A = (1 + cos(pi / 2)) / 2 = 1/2.
   const double mu = m.zone_angle / 2;
-  EXPECT_NEAR(moved(m, 3 * Vec3(std::cos(mu), std::sin(mu), 0)).norm(), 0.4 * std::cos(M_PI / 4), 1e-12);
-  // Nearly at the cone's edge and at Rf the movement fades to nothing: no seam.
+  EXPECT_NEAR(moved(m, 3 * Vec3(std::cos(mu), std::sin(mu), 0)).norm(), 0.4 * 0.5, 1e-12);
+  // Near the cone's edge and Rf the movement fades quadratically: 0.1 % from
+  // the edge it is of the order of 1e-6 of the peak, no seam and no crease.
   const double edge = m.zone_angle * 0.999;
-  EXPECT_LT(moved(m, 3 * Vec3(std::cos(edge), 0, std::sin(edge))).norm(), 1e-3);
-  EXPECT_LT(moved(m, {4.999, 0, 0}).norm(), 1e-3);
+  EXPECT_LT(moved(m, 3 * Vec3(std::cos(edge), 0, std::sin(edge))).norm(), 1e-5);
+  EXPECT_LT(moved(m, {4.998, 0, 0}).norm(), 1e-5);
+  // Monotone in between.
+  double last = 1e9;
+  for (double t = 0.0; t < 1.0; t += 0.1) {
+    const double a = t * m.zone_angle;
+    const double now = moved(m, 3 * Vec3(std::cos(a), std::sin(a), 0)).norm();
+    EXPECT_LE(now, last + 1e-15);
+    last = now;
+  }
 }
 
 TEST(LinearMuscle, OnlyItsZoneMoves) {

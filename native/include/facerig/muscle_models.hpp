@@ -19,14 +19,18 @@ namespace facerig {
 // the cone of half-angle `zone_angle` around V1->V2 (V2: insertion in the
 // skin) and closer to V1 than `falloff_end` move.
 //   D = |p - V1|, mu = angle(V2 - V1, p - V1)
-//   A = cos(mu / zone_angle * pi/2)                       (angular fall-off)
-//   R = cos((1 - D / falloff_start) * pi/2)          for D < Rs
-//     = cos((D - Rs) / (falloff_end - Rs) * pi/2)    for Rs <= D < Rf
+//   A = (1 + cos(pi * mu / zone_angle)) / 2                   (angular fall-off)
+//   R = cos((1 - D / falloff_start) * pi/2)              for D < Rs
+//     = (1 + cos(pi * (D - Rs) / (falloff_end - Rs))) / 2  for Rs <= D < Rf
 //   d(p) = strength * |V2 - V1| * A * R * (V1 - p) / D
-// The angular term is the cosine ramp of the issue and of Waters' paper,
-// not the cos(mu) of his code: it reaches zero at the cone's edge, so the
-// moved region has no seam there. `strength` is how far the insertion's
-// neighbourhood moves at full contraction, as a share of the muscle's length.
+// Both outer fall-offs are raised cosines, not Waters' cos(mu) (which does
+// not reach zero at the cone's edge: a seam) nor the quarter-cosine ramp
+// cos(mu / zone * pi/2) (which reaches zero at its steepest: the skin just
+// inside slides while the skin just outside stays, and a zygomatic cone drew
+// a crease from the nose wing to the ear). A raised cosine meets zero with
+// zero slope, so the moved region blends into the still skin.
+// `strength` is how far the skin at the fall-off start moves at full
+// contraction, as a share of the muscle's length.
 struct LinearMuscle {
   std::string name;
   Vec3 origin = Vec3::Zero(), insertion = Vec3::UnitX();
