@@ -41,3 +41,22 @@ class MuscleRigTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class JawRigTest(unittest.TestCase):
+    def test_sample_head_jaw(self):
+        module = native.get()
+        obj, _ = helpers.sample_head()
+        m = module.read_obj(obj)
+        found = module.detect_landmarks(m["vertices"], m["triangles"])
+        jaw = module.jaw_rig(m["vertices"], m["triangles"], found)
+        self.assertEqual(jaw["estimated"], [])
+        weights = dict(zip(jaw["vertices"].tolist(), jaw["weights"].tolist()))
+        marks = found["landmarks"]
+        # The chin side moves, the brows and the nose do not; the hinges are the landmarks.
+        self.assertGreater(weights.get(marks["lip_lower_center"]["vertex"] if marks["lip_lower_center"]
+                                       else marks["mouth_corner_L"]["vertex"], 0.0), 0.0)
+        for name in ("nose_tip", "eye_inner_L", "eye_outer_R"):
+            self.assertNotIn(marks[name]["vertex"], weights, name)
+        self.assertTrue(np.allclose(jaw["hinge_L"], marks["jaw_hinge_L"]["xyz"]))
+        self.assertTrue(all(0.0 < w <= 1.0 for w in weights.values()))

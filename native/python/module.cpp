@@ -8,6 +8,7 @@
 #include "facerig/geometry.hpp"
 #include "facerig/landmarks.hpp"
 #include "facerig/landmarks_json.hpp"
+#include "facerig/jaw.hpp"
 #include "facerig/muscle_rig.hpp"
 #include "facerig/obj_reader.hpp"
 #include "facerig/texture.hpp"
@@ -193,10 +194,8 @@ Vec3 vec3(const py::handle& h) {
   return {v[0], v[1], v[2]};
 }
 
-// The muscles of a head from a detect_landmarks result (its landmarks and frame).
-py::dict muscle_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection) {
-  const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
-  validate(mesh);
+// The landmarks and frame of a detect_landmarks result.
+std::pair<Landmarks, HeadFrame> detection_from_dict(const py::dict& detection) {
   Landmarks l;
   const py::dict points = detection["landmarks"].cast<py::dict>();
   for (int i = 0; i < kLandmarkCount; ++i) {
@@ -212,6 +211,14 @@ py::dict muscle_rig(const DoubleArray& vertices, const IntArray& triangles, cons
   f.front = vec3(fr["front"]);
   f.nose = vec3(fr["nose_tip"]);
   f.width = fr["width"].cast<double>();
+  return {l, f};
+}
+
+// The muscles of a head from a detect_landmarks result (its landmarks and frame).
+py::dict muscle_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection) {
+  const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
+  validate(mesh);
+  const auto [l, f] = detection_from_dict(detection);
   const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
   const MuscleRig rig = build_muscle_rig(mesh, largest_part_mask(mesh, topo), l, f);
   py::list fields;
@@ -227,6 +234,23 @@ py::dict muscle_rig(const DoubleArray& vertices, const IntArray& triangles, cons
   py::dict out;
   out["fields"] = fields;
   out["estimated"] = rig.muscles.estimated;
+  return out;
+}
+
+// The jaw of a head from a detect_landmarks result.
+py::dict jaw_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection) {
+  const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
+  validate(mesh);
+  const auto [l, f] = detection_from_dict(detection);
+  const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
+  const JawRig jaw = build_jaw(mesh, topo, largest_part_mask(mesh, topo), l, f);
+  py::dict out;
+  out["hinge_L"] = jaw.hinge_L;
+  out["hinge_R"] = jaw.hinge_R;
+  out["axis"] = jaw.axis;
+  out["vertices"] = int_array(jaw.vertices);
+  out["weights"] = py::array_t<double>(jaw.weights.size(), jaw.weights.data());
+  out["estimated"] = jaw.estimated;
   return out;
 }
 
@@ -254,6 +278,10 @@ PYBIND11_MODULE(facerig_native, m) {
   m.def("muscle_rig", &muscle_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
         "The face's muscles from a detect_landmarks result: {'fields': [{'name', 'vertices' (K,) int,\n"
         "'displacement' (K,3) at full contraction}], 'estimated': [landmarks the placement had to estimate]}.");
+  m.def("jaw_rig", &jaw_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
+        "The jaw from a detect_landmarks result (paper 3.3): {'hinge_L', 'hinge_R', 'axis' (unit, R to L),\n"
+        "'vertices' (K,) int, 'weights' (K,) in (0, 1], 'estimated'}. Opening by a turns vertex i by\n"
+        "weights[i] * a about the axis through the hinges (positive a: chin down and back).");
   m.def("landmark_names", [] {
     std::vector<std::string> names;
     for (int i = 0; i < kLandmarkCount; ++i) names.emplace_back(landmark_name(static_cast<Landmark>(i)));

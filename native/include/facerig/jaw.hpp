@@ -1,0 +1,45 @@
+#pragma once
+// The jaw (paper section 3.3): a rotation about the axis through both jaw
+// hinges, acting on the skin below the mouth and the chin with weights that
+// grow from the hinges to the lower lip, and on the lower teeth, gums and
+// tongue rigidly.
+#include <string>
+#include <vector>
+
+#include "facerig/landmarks.hpp"
+
+namespace facerig {
+
+struct JawOptions {
+  // The skin is cut by the plane through both hinges and the middle of the
+  // mouth slit, and by the plane through the hinges facing front (the neck
+  // behind them stays); the weight blends in over this band (in head widths,
+  // at least four of the skin's edges) on the jaw's side, so closed lips
+  // stretch instead of tearing.
+  double blend_band = 0.03;
+};
+
+struct JawRig {
+  Vec3 hinge_L = Vec3::Zero(), hinge_R = Vec3::Zero();
+  Vec3 axis = Vec3::UnitX();            // unit, from hinge_R to hinge_L
+  Vec3 cut_normal = Vec3::UnitY();      // unit normal of the cut plane, pointing away from the jaw
+  std::vector<int> vertices;            // the vertices the jaw moves
+  std::vector<double> weights;          // one each, in (0, 1]
+  std::vector<std::string> estimated;   // landmarks that had to be estimated, and how
+};
+
+// Paper 3.3: for a skin vertex F on the jaw's side of the cut, with M the
+// nearer hinge and Mc the lower lip's centre, w = |M F| / |M Mc| clipped to
+// [0, 1], times the blend across the cut. Separate parts (lower teeth, gums,
+// tongue) wholly on the jaw's side and inside the head follow rigidly (w = 1);
+// parts across or above the cut (upper teeth, eyeballs) do not move.
+// Missing hinges are estimated below the ear roots, or from the head's
+// proportions. Throws InputError when the mouth corners are missing.
+JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& landmarks,
+                 const HeadFrame& frame, const JawOptions& options = {});
+
+// The rest positions with the jaw opened by `angle` radians (positive opens:
+// the chin goes down and back), each vertex turned by weight * angle about the axis.
+Points pose_jaw(const Points& rest, const JawRig& jaw, double angle);
+
+}  // namespace facerig

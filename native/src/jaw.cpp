@@ -1,0 +1,107 @@
+#include "facerig/jaw.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace facerig {
+namespace {
+
+Vec3 landmark_or(const Landmarks& l, Landmark k, const Vec3& estimate, const std::string& how,
+                 std::vector<std::string>& estimated) {
+  if (l[k].found) return l[k].position;
+  estimated.push_back(std::string(landmark_name(k)) + ": estimated " + how);
+  return estimate;
+}
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+// Median length of the skin's edges: a blend narrower than a few edges is a seam.
+double median_skin_edge(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin) {
+  std::vector<double> e;
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (skin[v] && topo.representative[v] == v)
+      topo.for_each_neighbour(v, [&](int u) {
+        if (u > v) e.push_back((mesh.vertices.row(v) - mesh.vertices.row(u)).norm());
+      });
+  if (e.empty()) return 0;
+  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+  return e[e.size() / 2];
+}
+
+}  // namespace
+
+JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& l,
+                 const HeadFrame& f, const JawOptions& o) {
+  for (Landmark k : {Landmark::mouth_corner_L, Landmark::mouth_corner_R})
+    if (!l[k].found) throw InputError(std::string("the jaw needs the mouth corners; ") + landmark_name(k) + " is missing");
+  JawRig jaw;
+  const double w = f.width;
+  const Vec3 corner_l = l[Landmark::mouth_corner_L].position, corner_r = l[Landmark::mouth_corner_R].position;
+  const Vec3 mouth = 0.5 * (corner_l + corner_r);
+  // A hinge sits below its ear root, or, without ears, at the head's side
+  // behind the mouth corners (the jaw's ramus rises about there).
+  for (int side : {+1, -1}) {
+    const Landmark ear = side > 0 ? Landmark::ear_root_L : Landmark::ear_root_R;
+    const Landmark hinge = side > 0 ? Landmark::jaw_hinge_L : Landmark::jaw_hinge_R;
+    const Vec3 guess = l[ear].found ? Vec3(l[ear].position - 0.12 * w * f.up)
+                                    : f.world(Vec3(side * 0.42 * w, f.local(mouth).y() + 0.12 * w, -0.5 * w));
+    const Vec3 h = landmark_or(l, hinge, guess, l[ear].found ? "below the ear root" : "from the head's proportions",
+                               jaw.estimated);
+    (side > 0 ? jaw.hinge_L : jaw.hinge_R) = h;
+  }
+  jaw.axis = (jaw.hinge_L - jaw.hinge_R).normalized();
+  // The slit's middle: between the lip centres, else the corners' middle.
+  const Vec3 slit = l[Landmark::lip_upper_center].found && l[Landmark::lip_lower_center].found
+                        ? Vec3(0.5 * (l[Landmark::lip_upper_center].position + l[Landmark::lip_lower_center].position))
+                        : mouth;
+  const Vec3 chin_lip = l[Landmark::lip_lower_center].found ? l[Landmark::lip_lower_center].position
+                                                            : Vec3(mouth - 0.04 * w * f.up);
+  Vec3 n = jaw.axis.cross(slit - jaw.hinge_R).normalized();
+  if (n.dot(f.up) < 0) n = -n;  // away from the jaw: upwards
+  jaw.cut_normal = n;
+  const Vec3 on_cut = jaw.hinge_R;
+  const double band = std::max(o.blend_band * w, 4.0 * median_skin_edge(mesh, topo, skin));
+  // Only what lies in front of the hinges is jaw; the neck behind them is not.
+  Vec3 ahead_dir = f.front - f.front.dot(jaw.axis) * jaw.axis;
+  ahead_dir.normalize();
+  // Separate parts: rigid when wholly on the jaw's side (lower teeth,
+  // tongue), still otherwise. The skin is weighted vertex by vertex.
+  std::vector<char> part_below(static_cast<size_t>(topo.part_count), 1);
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (!skin[v] && (mesh.vertices.row(v).transpose() - on_cut).dot(n) > 0) part_below[topo.part[v]] = 0;
+  for (int v = 0; v < topo.vertex_count(); ++v) {
+    const Vec3 p = mesh.vertices.row(v).transpose();
+    const double below = -(p - on_cut).dot(n);  // > 0 on the jaw's side
+    double weight = 0;
+    if (!skin[v]) {
+      weight = part_below[topo.part[v]] ? 1.0 : 0.0;
+    } else if (below > 0) {
+      const Vec3& m = (p - jaw.hinge_L).norm() < (p - jaw.hinge_R).norm() ? jaw.hinge_L : jaw.hinge_R;
+      weight = std::clamp((p - m).norm() / (chin_lip - m).norm(), 0.0, 1.0) * smoothstep(below / band) *
+               smoothstep((p - on_cut).dot(ahead_dir) / band);
+    }
+    if (weight > 0) {
+      jaw.vertices.push_back(v);
+      jaw.weights.push_back(weight);
+    }
+  }
+  return jaw;
+}
+
+Points pose_jaw(const Points& rest, const JawRig& jaw, double angle) {
+  Points out = rest;
+  // Opening turns the chin down: about the axis R -> L, a positive turn
+  // takes the front (up x axis) downwards.
+  for (size_t i = 0; i < jaw.vertices.size(); ++i) {
+    const Eigen::AngleAxisd turn(jaw.weights[i] * angle, jaw.axis);
+    const int v = jaw.vertices[i];
+    out.row(v) = (jaw.hinge_R + turn * (rest.row(v).transpose() - jaw.hinge_R)).transpose();
+  }
+  return out;
+}
+
+}  // namespace facerig

@@ -1,0 +1,150 @@
+// The jaw rotation of paper 3.3 on a ball standing in for a head, with a
+// lower and an upper "tooth" as separate parts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "facerig/frame.hpp"
+#include "facerig/jaw.hpp"
+#include "test_meshes.hpp"
+
+namespace facerig::testing {
+namespace {
+
+struct Scene {
+  Mesh mesh;
+  Topology topo;
+  std::vector<char> skin;
+  Landmarks l;
+  HeadFrame f;  // left +X, up +Y, front +Z, width 16
+  int lower_tooth_first = 0, upper_tooth_first = 0;
+};
+
+void set(Landmarks& l, Landmark k, const Vec3& p) {
+  l[k].found = true;
+  l[k].position = p;
+}
+
+Scene scene(bool hinges = true, bool ears = true) {
+  Scene s;
+  const Mesh head = icosphere(8.0, 4);
+  const Mesh lower = icosphere(0.5, 1, Vec3(0, -4.0, 5.0));
+  const Mesh upper = icosphere(0.5, 1, Vec3(0, -1.5, 5.5));
+  s.lower_tooth_first = static_cast<int>(head.vertices.rows());
+  s.upper_tooth_first = s.lower_tooth_first + static_cast<int>(lower.vertices.rows());
+  s.mesh = combine(combine(head, lower), upper);
+  s.topo = build_topology(s.mesh, 1e-9);
+  s.skin = largest_part_mask(s.mesh, s.topo);
+  s.f.width = 16;
+  set(s.l, Landmark::mouth_corner_L, {2.5, -3.0, 7.0});
+  set(s.l, Landmark::mouth_corner_R, {-2.5, -3.0, 7.0});
+  set(s.l, Landmark::lip_upper_center, {0, -2.6, 7.5});
+  set(s.l, Landmark::lip_lower_center, {0, -3.6, 7.2});
+  if (ears) {
+    set(s.l, Landmark::ear_root_L, {7.5, 0.5, -2.0});
+    set(s.l, Landmark::ear_root_R, {-7.5, 0.5, -2.0});
+  }
+  if (hinges) {
+    set(s.l, Landmark::jaw_hinge_L, {7.0, -1.0, -2.0});
+    set(s.l, Landmark::jaw_hinge_R, {-7.0, -1.0, -2.0});
+  }
+  return s;
+}
+
+std::map<int, double> weight_of(const JawRig& jaw) {
+  std::map<int, double> w;
+  for (size_t i = 0; i < jaw.vertices.size(); ++i) w[jaw.vertices[i]] = jaw.weights[i];
+  return w;
+}
+
+int nearest(const Mesh& m, const Vec3& p) {
+  int best = 0;
+  for (Eigen::Index v = 0; v < m.vertices.rows(); ++v)
+    if ((m.vertices.row(v).transpose() - p).squaredNorm() < (m.vertices.row(best).transpose() - p).squaredNorm())
+      best = static_cast<int>(v);
+  return best;
+}
+
+TEST(Jaw, WeightsGrowFromTheHingesAndStopAtTheCut) {
+  const Scene s = scene();
+  const JawRig jaw = build_jaw(s.mesh, s.topo, s.skin, s.l, s.f);
+  EXPECT_TRUE(jaw.estimated.empty());
+  EXPECT_TRUE(jaw.axis.isApprox(Vec3::UnitX()));
+  const auto w = weight_of(jaw);
+  for (double x : jaw.weights) {
+    EXPECT_GT(x, 0.0);
+    EXPECT_LE(x, 1.0);
+  }
+  // The crown, the forehead and the upper lip stay; the chin moves most.
+  EXPECT_FALSE(w.count(nearest(s.mesh, {0, 8, 0})));
+  EXPECT_FALSE(w.count(nearest(s.mesh, {0, 2, 7.7})));
+  const int chin = nearest(s.mesh, {0, -6.5, 4.6});
+  ASSERT_TRUE(w.count(chin));
+  // Along the jaw line from the hinge forwards the weight rises.
+  const int near_hinge = nearest(s.mesh, {6.8, -3.5, 0.5}), mid = nearest(s.mesh, {4.5, -5.0, 3.5});
+  ASSERT_TRUE(w.count(near_hinge) && w.count(mid));
+  EXPECT_LT(w.at(near_hinge), w.at(mid));
+  EXPECT_LE(w.at(mid), w.at(chin) + 1e-12);
+}
+
+TEST(Jaw, BlendsAcrossTheCutWithoutASeam) {
+  const Scene s = scene();
+  const JawRig jaw = build_jaw(s.mesh, s.topo, s.skin, s.l, s.f);
+  const auto w = weight_of(jaw);
+  // Neighbouring skin vertices never differ by more than the blend's
+  // steepest step (a smoothstep over four edges: 1.5 / 4), never by a jump.
+  double worst = 0;
+  for (int v = 0; v < s.topo.vertex_count(); ++v) {
+    if (!s.skin[v]) continue;
+    const double a = w.count(v) ? w.at(v) : 0.0;
+    s.topo.for_each_neighbour(v, [&](int u) { worst = std::max(worst, std::abs(a - (w.count(u) ? w.at(u) : 0.0))); });
+  }
+  EXPECT_LT(worst, 0.4);
+}
+
+TEST(Jaw, LowerTeethFollowRigidlyUpperTeethStay) {
+  const Scene s = scene();
+  const auto w = weight_of(build_jaw(s.mesh, s.topo, s.skin, s.l, s.f));
+  for (int v = s.lower_tooth_first; v < s.upper_tooth_first; ++v) EXPECT_EQ(w.count(v) ? w.at(v) : 0.0, 1.0) << v;
+  for (int v = s.upper_tooth_first; v < s.mesh.vertices.rows(); ++v) EXPECT_FALSE(w.count(v)) << v;
+}
+
+TEST(Jaw, OpeningTurnsTheChinDownAndBackAboutTheHinges) {
+  const Scene s = scene();
+  const JawRig jaw = build_jaw(s.mesh, s.topo, s.skin, s.l, s.f);
+  const double angle = 15 * M_PI / 180;
+  const Points posed = pose_jaw(s.mesh.vertices, jaw, angle);
+  const int chin = nearest(s.mesh, {0, -6.5, 4.6});
+  const Vec3 before = s.mesh.vertices.row(chin).transpose(), after = posed.row(chin).transpose();
+  EXPECT_LT(after.y(), before.y());
+  EXPECT_LT(after.z(), before.z());
+  // Turned by its weight times the angle about the hinge axis; distance to the axis kept.
+  const auto w = weight_of(jaw);
+  auto about_axis = [&](const Vec3& p) { Vec3 q = p - jaw.hinge_R; q.x() = 0; return q; };
+  const Vec3 a = about_axis(before), b = about_axis(after);
+  EXPECT_NEAR(a.norm(), b.norm(), 1e-9);
+  EXPECT_NEAR(std::acos(a.normalized().dot(b.normalized())), w.at(chin) * angle, 1e-9);
+  // What the jaw does not hold stays exactly.
+  const int crown = nearest(s.mesh, {0, 8, 0});
+  EXPECT_EQ(posed.row(crown), s.mesh.vertices.row(crown));
+  EXPECT_TRUE(pose_jaw(s.mesh.vertices, jaw, 0.0).isApprox(s.mesh.vertices));
+}
+
+TEST(Jaw, MissingHingesAreEstimatedMissingMouthIsRefused) {
+  const Scene from_ears = scene(false, true);
+  const JawRig a = build_jaw(from_ears.mesh, from_ears.topo, from_ears.skin, from_ears.l, from_ears.f);
+  ASSERT_EQ(a.estimated.size(), 2u);
+  EXPECT_NE(a.estimated[0].find("below the ear root"), std::string::npos);
+  EXPECT_FALSE(a.vertices.empty());
+  const Scene bare = scene(false, false);
+  const JawRig b = build_jaw(bare.mesh, bare.topo, bare.skin, bare.l, bare.f);
+  EXPECT_NE(b.estimated[0].find("proportions"), std::string::npos);
+  Scene no_mouth = scene();
+  no_mouth.l[Landmark::mouth_corner_L].found = false;
+  EXPECT_THROW(build_jaw(no_mouth.mesh, no_mouth.topo, no_mouth.skin, no_mouth.l, no_mouth.f), InputError);
+}
+
+}  // namespace
+}  // namespace facerig::testing
