@@ -17,6 +17,7 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"nose_wing_low", &O::nose_wing_low},
       {"nose_wing_high", &O::nose_wing_high},
       {"nose_wing_rim", &O::nose_wing_rim},
+      {"nose_wing_lateral", &O::nose_wing_lateral},
       {"ear_radius", &O::ear_radius},
       {"ear_height", &O::ear_height},
       {"ear_height_share", &O::ear_height_share},

@@ -32,14 +32,16 @@ void find_nose(const SearchContext& ctx, Landmarks& out) {
     }
     if (widest < 0) widest = member_nearest_centroid(ctx.mesh.vertices, c);
     // That is the bottom of the groove; the alare is on the wing's rim just
-    // medial to it: the frontmost seen vertex there.
+    // medial to it: the seen vertex there that is frontmost and most lateral
+    // (frontmost alone drifted ~1 % of the width medially and forwards).
     const Vec3 g = ctx.local(widest);
     int alare = widest;
     for (int v : s.region.vertices) {
       const Vec3 l = ctx.local(v);
       const bool medial = side * (l.x() - g.x()) <= 0;
       if (!front[v] || !medial || std::hypot(l.x() - g.x(), l.y() - g.y()) > o.nose_wing_rim * ctx.unit()) continue;
-      if (l.z() > ctx.local(alare).z()) alare = v;
+      auto score = [&](const Vec3& q) { return q.z() + o.nose_wing_lateral * side * q.x(); };
+      if (score(l) > score(ctx.local(alare))) alare = v;
     }
     out[wing] = point_at(ctx.mesh, alare, double(c.members.size()) / double(s.candidates.size()));
   }
