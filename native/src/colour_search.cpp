@@ -30,7 +30,11 @@ ColourJudge local_judge(const ColourJudge& head, const std::vector<int>& domain,
   std::vector<Vec3> samples;
   for (int v : domain)
     if (head.colours.valid[v]) samples.push_back(head.feature(v));
-  if (samples.empty()) return {head.colours, head.skin_rgb, {{skin, model}, {0.5, 0.5}}, {ColourClass::skin, wanted}, head.margin};
+  // Without colours to fit, or when the fit finds no distinct class, the
+  // trained model judges as it is.
+  const ColourJudge trained{head.colours, head.skin_rgb, {{skin, model}, {0.5, 0.5}}, {ColourClass::skin, wanted},
+                            head.margin};
+  if (samples.empty()) return trained;
   // Start the class where this region's most class-like colours are (the
   // share kClassShare that the trained model prefers most over the skin), not
   // at the trained mean: a brow on dark skin is far lighter than a brow on
@@ -51,7 +55,7 @@ ColourJudge local_judge(const ColourJudge& head, const std::vector<int>& domain,
                           kMinWeight);
   const Vec3 apart = m.components[1].mean - m.components[0].mean;
   const double distance2 = apart.dot(m.components[0].covariance.ldlt().solve(apart));
-  if (distance2 < kDistinct || apart.dot(model.mean - skin.mean) <= 0) m = {{skin, model}, {0.5, 0.5}};
+  if (distance2 < kDistinct || apart.dot(model.mean - skin.mean) <= 0) return trained;
   return {head.colours, head.skin_rgb, std::move(m), {ColourClass::skin, wanted}, head.margin};
 }
 

@@ -41,6 +41,13 @@ SkinColour estimate_skin_colour(const SearchContext& ctx, const VertexColours& c
   return skin;
 }
 
+HeadColours head_colours(const SearchContext& ctx, const VertexColours& raw, const TextureOptions& o) {
+  HeadColours h;
+  h.colours = smooth_colours(ctx.analysis.topology, raw, static_cast<int>(o.smooth_rings));
+  h.skin = estimate_skin_colour(ctx, h.colours, o);
+  return h;
+}
+
 ColourJudge head_colour_judge(const VertexColours& colours, const SkinColour& skin, const TextureModels& models,
                               double margin) {
   Mixture m{{skin.model, models.lips, models.brows}, {1.0 / 3, 1.0 / 3, 1.0 / 3}};

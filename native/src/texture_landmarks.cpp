@@ -46,11 +46,9 @@ void find_texture_landmarks(const SearchContext& ctx, const VertexColours& raw, 
     for (Landmark l : kTextureLandmarks) out[l] = missing(reason);
   };
   if (!raw.any()) return all_missing(raw.missing_reason);
-  const VertexColours colours =
-      smooth_colours(ctx.analysis.topology, raw, static_cast<int>(options.smooth_rings));
-  const SkinColour skin = estimate_skin_colour(ctx, colours, options);
-  if (skin.samples == 0) return all_missing("the cheeks and forehead have no colour to learn the skin from");
-  const ColourJudge judge = head_colour_judge(colours, skin, models, options.class_margin);
+  const HeadColours head = head_colours(ctx, raw, options);
+  if (head.skin.samples == 0) return all_missing("the cheeks and forehead have no colour to learn the skin from");
+  const ColourJudge judge = head_colour_judge(head.colours, head.skin, models, options.class_margin);
   const TextureContext t{ctx, judge, options};
   const Landmarks geometric = out;
   find_lips(t, geometric, out);

@@ -64,11 +64,11 @@ TextureModels train_texture_models(const std::vector<LabelledHead>& heads, const
     const Detection d = detect_landmarks(h.mesh, options, h.textures);
     if (!d.colours.any()) throw InputError(h.name + ": " + d.colours.missing_reason);
     const SearchContext ctx{h.mesh, d.analysis, options.geometric};
-    const SkinColour skin = estimate_skin_colour(ctx, d.colours, options.texture);
-    if (skin.samples == 0) throw InputError(h.name + ": the cheeks and forehead have no colour");
+    const HeadColours head = head_colours(ctx, d.colours, options.texture);
+    if (head.skin.samples == 0) throw InputError(h.name + ": the cheeks and forehead have no colour");
     for (Eigen::Index v = 0; v < h.mesh.vertices.rows(); ++v) {
-      if (!d.colours.valid[v]) continue;
-      const Vec3 c = skin_relative_colour(d.colours.rgb.row(v).transpose(), skin.rgb);
+      if (!head.colours.valid[v]) continue;
+      const Vec3 c = skin_relative_colour(head.colours.rgb.row(v).transpose(), head.skin.rgb);
       if (h.lips[v]) lips.push_back(c);
       if (h.brows[v]) brows.push_back(c);
     }

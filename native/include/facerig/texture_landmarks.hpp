@@ -23,6 +23,16 @@ struct SkinColour {
 // Throws nothing: returns samples == 0 when the patches have no colour.
 SkinColour estimate_skin_colour(const SearchContext& ctx, const VertexColours& colours, const TextureOptions& o);
 
+// The colours the texture stage judges (the raw ones smoothed over
+// TextureOptions::smooth_rings) and this head's skin colour among them:
+// detection and training both start here, so trained models see colours
+// prepared exactly as the ones they are later applied to.
+struct HeadColours {
+  VertexColours colours;
+  SkinColour skin;
+};
+HeadColours head_colours(const SearchContext& ctx, const VertexColours& raw, const TextureOptions& o);
+
 // Which class a vertex's colour falls in, and how sure: a mixture whose
 // components are labelled with the class they stand for.
 enum class ColourClass { skin, lips, brows, none };
