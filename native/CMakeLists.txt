@@ -7,6 +7,8 @@ target_compile_options(facerig_core PRIVATE -Wall -Wextra)
 
 add_executable(facerig cli/facerig.cpp)
 target_link_libraries(facerig PRIVATE facerig_core nlohmann_json::nlohmann_json)
+# The presets table that ships (pose --presets overrides it).
+target_compile_definitions(facerig PRIVATE FACERIG_PRESETS_FILE="${CMAKE_CURRENT_SOURCE_DIR}/data/presets.json")
 
 if(FACERIG_PYTHON)
   # scripts/build.sh passes the Python that Blender runs as Python_EXECUTABLE.
@@ -32,7 +34,8 @@ endif()
 
 if(FACERIG_BENCH)
   find_package(benchmark REQUIRED)
-  add_executable(facerig_bench bench/bench_detect.cpp)
+  file(GLOB FACERIG_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  add_executable(facerig_bench ${FACERIG_BENCH_SOURCES})
   target_link_libraries(facerig_bench PRIVATE facerig_core benchmark::benchmark)
   target_compile_definitions(facerig_bench PRIVATE FACERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -23,34 +23,11 @@
 #include "facerig/obj_reader.hpp"
 #include "facerig/texture_landmarks.hpp"
 #include "facerig/topology.hpp"
+#include "bench_heads.hpp"
 
 namespace {
 
 using namespace facerig;
-
-const std::string kScan = "lee_perry_smith/lee_perry_smith.obj";
-const std::string kIct = "ict_facekit/neutral.obj";
-
-std::string shared_path(const std::string& relative) {
-  return std::string(FACERIG_SOURCE_DIR) + "/../shared/data/" + relative;
-}
-
-// Read once per run; null when the file is not there.
-const Mesh* load(const std::string& relative) {
-  static std::map<std::string, std::unique_ptr<Mesh>> cache;
-  auto it = cache.find(relative);
-  if (it != cache.end()) return it->second.get();
-  const std::string path = shared_path(relative);
-  auto& slot = cache[relative];
-  if (std::filesystem::exists(path)) slot = std::make_unique<Mesh>(read_obj(path));
-  return slot.get();
-}
-
-bool require(benchmark::State& state, const Mesh* mesh, const std::string& relative) {
-  if (mesh) return true;
-  state.SkipWithError(("../shared not found: " + shared_path(relative)).c_str());
-  return false;
-}
 
 // Midpoint subdivision, 1 triangle -> 4, positions only (UVs and materials
 // dropped). Each edge gets one new vertex shared by both its triangles, so

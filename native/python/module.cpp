@@ -8,8 +8,9 @@
 #include "facerig/geometry.hpp"
 #include "facerig/landmarks.hpp"
 #include "facerig/landmarks_json.hpp"
-#include "facerig/jaw.hpp"
-#include "facerig/muscle_rig.hpp"
+#include "facerig/face_rig.hpp"
+#include "facerig/presets.hpp"
+#include "facerig/rig_json.hpp"
 #include "facerig/obj_reader.hpp"
 #include "facerig/texture.hpp"
 
@@ -214,15 +215,30 @@ std::pair<Landmarks, HeadFrame> detection_from_dict(const py::dict& detection) {
   return {l, f};
 }
 
-// The muscles of a head from a detect_landmarks result (its landmarks and frame).
-py::dict muscle_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection) {
+py::array_t<double> double_array(const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); }
+
+Points points_of(const DoubleArray& a, const char* what) {
+  if (a.ndim() != 2 || a.shape(1) != 3) throw InputError(std::string(what) + " must be an (N, 3) array");
+  return Eigen::Map<const Points>(a.data(), a.shape(0), 3);
+}
+
+// The rig of a head from a detect_landmarks result (its landmarks and frame).
+FaceRig build_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection) {
   const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
   validate(mesh);
   const auto [l, f] = detection_from_dict(detection);
-  const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
-  const MuscleRig rig = build_muscle_rig(mesh, largest_part_mask(mesh, topo), l, f);
+  return build_face_rig(mesh, l, f);
+}
+
+FaceRig rig_from_json_text(const std::string& text, const DoubleArray& vertices, const IntArray& triangles) {
+  const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
+  validate(mesh);
+  return rig_from_json(text, mesh);
+}
+
+py::list fields_of(const FaceRig& rig) {
   py::list fields;
-  for (const MuscleField& m : rig.fields) {
+  for (const MuscleField& m : rig.muscles.fields) {
     py::dict item;
     item["name"] = m.name;
     item["vertices"] = int_array(m.vertices);
@@ -231,26 +247,69 @@ py::dict muscle_rig(const DoubleArray& vertices, const IntArray& triangles, cons
     item["displacement"] = d;
     fields.append(item);
   }
-  py::dict out;
-  out["fields"] = fields;
-  out["estimated"] = rig.muscles.estimated;
-  return out;
+  return fields;
 }
 
-// The jaw of a head from a detect_landmarks result.
-py::dict jaw_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection) {
-  const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
-  validate(mesh);
-  const auto [l, f] = detection_from_dict(detection);
-  const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
-  const JawRig jaw = build_jaw(mesh, topo, largest_part_mask(mesh, topo), l, f);
+py::dict jaw_of(const FaceRig& rig) {
+  const JawRig& jaw = rig.jaw;
   py::dict out;
   out["hinge_L"] = jaw.hinge_L;
   out["hinge_R"] = jaw.hinge_R;
   out["axis"] = jaw.axis;
   out["vertices"] = int_array(jaw.vertices);
-  out["weights"] = py::array_t<double>(jaw.weights.size(), jaw.weights.data());
+  out["weights"] = double_array(jaw.weights);
   out["estimated"] = jaw.estimated;
+  return out;
+}
+
+py::dict eyelid_of(const Eyelid& e) {
+  py::dict out;
+  out["centre"] = e.centre;
+  out["axis"] = e.axis;
+  out["radius"] = e.radius;
+  out["centre_from"] = e.centre_from;
+  out["vertices"] = int_array(e.vertices);
+  out["turn"] = double_array(e.turn);
+  out["upper_rim"] = int_array(e.upper_rim);
+  out["lower_rim"] = int_array(e.lower_rim);
+  out["eyeball_parts"] = e.eyeball_parts;
+  out["note"] = e.note;
+  return out;
+}
+
+const Eyelid& eyelid_side(const FaceRig& rig, const std::string& side) {
+  if (side == "L") return rig.eyelids.left;
+  if (side == "R") return rig.eyelids.right;
+  throw InputError("side must be 'L' or 'R', not '" + side + "'");
+}
+
+// A pose from contractions in muscle order and/or controls by name (as in the presets).
+Pose pose_of(const FaceRig& rig, const std::optional<DoubleArray>& contractions,
+             const std::map<std::string, double>& controls, double jaw, double blink_L, double blink_R) {
+  Pose p;
+  p.contractions.assign(rig.muscles.fields.size(), 0.0);
+  if (contractions) {
+    if (contractions->ndim() != 1 || static_cast<size_t>(contractions->shape(0)) != p.contractions.size())
+      throw InputError("contractions must be a (" + std::to_string(p.contractions.size()) + ",) array, one per muscle");
+    for (size_t k = 0; k < p.contractions.size(); ++k) p.contractions[k] = contractions->data()[k];
+  }
+  for (const auto& [name, value] : controls) add_control(p, rig, name, value);
+  p.jaw += jaw;
+  p.blink_L += blink_L;
+  p.blink_R += blink_R;
+  return p;
+}
+
+py::list presets_of(const std::string& text) {
+  py::list out;
+  for (const Preset& p : parse_presets(text)) {
+    py::dict item, controls;
+    item["name"] = p.name;
+    item["about"] = p.about;
+    for (const auto& [k, v] : p.controls) controls[py::str(k)] = v;
+    item["controls"] = controls;
+    out.append(item);
+  }
   return out;
 }
 
@@ -275,13 +334,63 @@ PYBIND11_MODULE(facerig_native, m) {
         "histogram-equalised Gaussian curvature, connected part and boundary flags.");
   m.def("read_obj", &read_obj_file, py::arg("path"), py::arg("load_images") = false,
         "Read an OBJ file (OpenMesh) into arrays; load_images=True also decodes the materials' images.");
-  m.def("muscle_rig", &muscle_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
-        "The face's muscles from a detect_landmarks result: {'fields': [{'name', 'vertices' (K,) int,\n"
-        "'displacement' (K,3) at full contraction}], 'estimated': [landmarks the placement had to estimate]}.");
-  m.def("jaw_rig", &jaw_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
-        "The jaw from a detect_landmarks result (paper 3.3): {'hinge_L', 'hinge_R', 'axis' (unit, R to L),\n"
-        "'vertices' (K,) int, 'weights' (K,) in (0, 1], 'estimated'}. Opening by a turns vertex i by\n"
-        "weights[i] * a about the axis through the hinges (positive a: chin down and back).");
+  py::class_<FaceRig>(m, "FaceRig",
+                      "A head's muscle rig: muscles (Waters linear and sphincter), jaw, eyelids, and the separate\n"
+                      "parts that follow the skin. Build with build_rig or rig_from_json; pose with evaluate.")
+      .def_property_readonly("vertex_count", [](const FaceRig& r) { return r.vertex_count; })
+      .def_property_readonly("muscle_names", &FaceRig::muscle_names, "The muscles in contraction order.")
+      .def_property_readonly("notes", [](const FaceRig& r) { return r.notes; },
+                             "Landmarks the rig estimated, eyes with nothing to close, ...")
+      .def_property_readonly("landmarks", [](const FaceRig& r) {
+        py::dict out;
+        for (int i = 0; i < kLandmarkCount; ++i) {
+          const LandmarkPoint& p = r.landmarks.points[static_cast<size_t>(i)];
+          const char* name = landmark_name(static_cast<Landmark>(i));
+          if (!p.found) {
+            out[name] = py::none();
+            continue;
+          }
+          py::dict item;
+          item["xyz"] = p.position;
+          item["how"] = p.reason.empty() ? "detected" : p.reason;
+          out[name] = item;
+        }
+        return out;
+      }, "The landmarks the rig was placed from: {name: {'xyz', 'how': 'detected' | 'estimated' | 'mirrored ...'} | None}.")
+      .def("fields", &fields_of,
+           "Each muscle's field: [{'name', 'vertices' (K,) int, 'displacement' (K,3) at full contraction}].")
+      .def_property_readonly("jaw", &jaw_of,
+                             "{'hinge_L', 'hinge_R', 'axis' (unit, R to L), 'vertices', 'weights' (0, 1], 'estimated'}:\n"
+                             "opening by a turns vertex i by weights[i] * a about the hinge axis.")
+      .def("eyelid", [](const FaceRig& r, const std::string& side) { return eyelid_of(eyelid_side(r, side)); },
+           py::arg("side"),
+           "One eye ('L' or 'R'): {'centre', 'axis', 'radius', 'centre_from', 'vertices', 'turn' (radians at a\n"
+           "full blink), 'upper_rim', 'lower_rim', 'eyeball_parts', 'note'}.")
+      .def_property_readonly("followers", [](const FaceRig& r) {
+        py::dict d;
+        d["vertices"] = int_array(r.followers.vertices);
+        d["anchors"] = int_array(r.followers.anchors);
+        return d;
+      }, "Separate parts on the skin: vertices[i] moves as anchors[i] does.")
+      .def("evaluate", [](const FaceRig& r, const DoubleArray& rest, const std::optional<DoubleArray>& contractions,
+                          const std::map<std::string, double>& controls, double jaw, double blink_L, double blink_R) {
+        const Points x = evaluate(r, points_of(rest, "rest"), pose_of(r, contractions, controls, jaw, blink_L, blink_R));
+        return x;
+      }, py::arg("rest"), py::arg("contractions") = py::none(), py::arg("controls") = std::map<std::string, double>{},
+         py::arg("jaw") = 0.0, py::arg("blink_L") = 0.0, py::arg("blink_R") = 0.0,
+         "The posed vertices (N,3). contractions: (M,) in muscle_names order; controls: {name: value} as in the\n"
+         "presets (a muscle, a muscle without _L/_R for both, 'jaw' in degrees, 'blink', 'blink_L', 'blink_R');\n"
+         "jaw: radians (positive opens); blink_L/blink_R: 0 open .. 1 closed. All add up.")
+      .def("eyelid_gap", [](const FaceRig& r, const DoubleArray& positions, const std::string& side) {
+        return eyelid_gap(points_of(positions, "positions"), eyelid_side(r, side));
+      }, py::arg("positions"), py::arg("side"), "Largest distance between the eye's rims at these positions.")
+      .def("to_json", &rig_to_json, "The rig file text (as facerig rig writes).");
+  m.def("build_rig", &build_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
+        "The FaceRig of a head from a detect_landmarks result (its landmarks and frame).");
+  m.def("rig_from_json", &rig_from_json_text, py::arg("text"), py::arg("vertices"), py::arg("triangles"),
+        "A FaceRig read back from its JSON text (muscle fields worked out again from their parameters).");
+  m.def("parse_presets", &presets_of, py::arg("text"),
+        "The presets table (native/data/presets.json's format): [{'name', 'about', 'controls': {name: value}}].");
   m.def("landmark_names", [] {
     std::vector<std::string> names;
     for (int i = 0; i < kLandmarkCount; ++i) names.emplace_back(landmark_name(static_cast<Landmark>(i)));

@@ -48,9 +48,16 @@ class Face {
     return or_else(s > 0 ? Landmark::nose_wing_L : Landmark::nose_wing_R, offset(s, 0.12, -0.03, -0.08),
                    "beside the nose tip");
   }
+  // A brow's inner end lies above its inner eye corner, give or take; one
+  // found nearer the midline than a quarter of that corner's distance from it (faint
+  // photo brows whose colour runs together over the glabella) would put both
+  // corrugators on the midline, so it counts as not found.
   Vec3 brow_inner(int s) const {
-    return or_else(s > 0 ? Landmark::brow_inner_L : Landmark::brow_inner_R, eye_inner(s) + offset(s, 0, 0.08, 0.02),
-                   "above the inner eye corner");
+    const Landmark k = s > 0 ? Landmark::brow_inner_L : Landmark::brow_inner_R;
+    const bool plausible = !l_[k].found || s * get(k).x() > 0.25 * s * eye_inner(s).x();
+    return or_else(k, eye_inner(s) + offset(s, 0, 0.08, 0.02),
+                   plausible ? "above the inner eye corner" : "above the inner eye corner (the one found lies on the midline)",
+                   !plausible);
   }
   Vec3 brow_outer(int s) const {
     return or_else(s > 0 ? Landmark::brow_outer_L : Landmark::brow_outer_R, eye_outer(s) + offset(s, 0.02, 0.07, 0),
@@ -65,8 +72,8 @@ class Face {
   Vec3 world(const Vec3& local) const { return f_.world(local); }
 
  private:
-  Vec3 or_else(Landmark k, const Vec3& estimate, const char* how) const {
-    if (l_[k].found) return get(k);
+  Vec3 or_else(Landmark k, const Vec3& estimate, const char* how, bool reject = false) const {
+    if (l_[k].found && !reject) return get(k);
     const std::string line = std::string(landmark_name(k)) + ": estimated " + how;
     bool known = false;
     for (const auto& e : estimated_) known |= e == line;
@@ -108,13 +115,17 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   const Vec3 mouth = face.mouth(s), up = face.lip_upper(), low = face.lip_lower();
   const Vec3 ear = face.ear_root(s), wing = face.nose_wing(s);
   const Vec3 bi = face.brow_inner(s), bo = face.brow_outer(s), bm = 0.5 * (bi + bo);
-  // Zygomatic major (paper 3.1): ear root to mouth corner, its cone bounded
-  // by the nose wing. The paper's c: the skin moves most three quarters of
-  // the way to the corner.
-  // (Angles from the muscle's own origin, on the bone: the cone's apex.)
-  const Vec3 apex = on_bone(face, ear), to_corner = mouth - apex, to_wing = wing - apex;
+  // Zygomatic major (paper 3.1): to the mouth corner, its cone bounded by
+  // the nose wing. The paper attaches it at the ear root; the muscle's own
+  // origin is the zygomatic bone in front of the ear, below and outside the
+  // outer eye corner, and from the ear root the pull runs too far back (on
+  // ICT's heads 69 % of the corner's motion went into the face where the
+  // artist's smile goes mostly up). The skin moves most at the corner (c =
+  // 0.9) and the lips beside it follow.
+  const Vec3 cheekbone = lerp(ear, face.eye_outer(s), 0.55) + face.offset(s, 0, -0.08, 0);
+  const Vec3 apex = on_bone(face, cheekbone), to_corner = mouth - apex, to_wing = wing - apex;
   const double omega = std::acos(std::clamp(to_corner.normalized().dot(to_wing.normalized()), -1.0, 1.0)) / kDeg;
-  add("zygomatic_major", ear, mouth, {std::clamp(omega, 5.0, 40.0), 0.75, 1.15, 0.10});
+  add("zygomatic_major", cheekbone, mouth, {std::clamp(omega, 5.0, 40.0), 0.9, 1.3, 0.15});
   // Zygomatic minor: from the cheekbone below the outer eye to the upper lip's outer third.
   add("zygomatic_minor", lerp(ear, face.eye_outer(s), 0.55) + face.offset(s, 0, -0.10, 0), lerp(mouth, up, 0.35),
       {20, 0.7, 1.15, 0.12});
@@ -141,8 +152,9 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // brow; inner, middle (major) and outer bellies, and a secondary one that
   // lifts the forehead's skin above the brow between inner and middle.
   // Wide cones: the bellies overlap into one sheet, so the brow rises as a
-  // whole instead of in three kinks.
-  const Shape brow_lift{30, 0.8, 1.15, 0.10};
+  // whole instead of in three kinks. The skin moves most at the brow itself
+  // (c = 1) and the upper lid below it follows (reach 1.4).
+  const Shape brow_lift{40, 1.0, 1.4, 0.10};
   add("frontalis_inner", bi + face.offset(s, 0, 0.28, -0.03), bi, brow_lift);
   add("frontalis_major", bm + face.offset(s, 0, 0.28, -0.03), bm, brow_lift);
   add("frontalis_outer", bo + face.offset(s, -0.02, 0.26, -0.03), bo, brow_lift);
@@ -150,9 +162,11 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   add("frontalis_secondary", between + face.offset(s, 0, 0.20, -0.02), between + face.offset(s, 0, 0.04, 0),
       {20, 0.7, 1.2, 0.10});
   // Corrugator: from the bone at the nose's root, medial to and below the
-  // inner brow, to the brow's inner half: draws the brows together and down.
+  // inner brow, to the brow's inner end (moving most there, c = 1; its cone
+  // covers the brow's inner half): draws the brows together and down. Short:
+  // it moves the brow's inner end about a fifth of its length.
   const Vec3 root(s * 0.02 * face.w(), bi.y() - 0.03 * face.w(), bi.z());
-  add("corrugator", root, lerp(bi, bm, 0.6), {30, 0.7, 1.3, 0.12});
+  add("corrugator", root, bi, {35, 1.0, 1.4, 0.20});
 }
 
 SphincterMuscle sphincter(const Face& face, const std::string& name, const Vec3& centre, const Vec3& across,
@@ -185,7 +199,7 @@ FaceMuscles place_face_muscles(const Landmarks& landmarks, const HeadFrame& f) {
   const Vec3 brows = 0.5 * (face.brow_inner(1) + face.brow_inner(-1));
   const Vec3 bridge(0, face.eye_inner(1).y() - 0.01 * face.w(), brows.z() + 0.03 * face.w());
   const Vec3 glabella(0, brows.y() + 0.02 * face.w(), brows.z() + 0.03 * face.w());
-  out.linear.push_back(linear(face, "procerus", on_bone(face, bridge), glabella, {20, 0.7, 1.15, 0.10}));
+  out.linear.push_back(linear(face, "procerus", on_bone(face, bridge), glabella, {20, 0.7, 1.15, 0.15}));
   // Orbicularis oris (paper 3.2): centre between the mouth corners, lx half
   // their distance, ly to the upper lip's centre; widened by 1.3, or the
   // lips' own outer border (which lies on the ellipse) would not move.
@@ -201,6 +215,23 @@ FaceMuscles place_face_muscles(const Landmarks& landmarks, const HeadFrame& f) {
                                        face.eye_outer(s) - e, Vec3(0, face.w(), 0), lx, 0.75 * lx, 0.06 * face.w(),
                                        0.25));
   }
+  out.placed = landmarks;
+  auto put = [&](Landmark k, const Vec3& local) {
+    LandmarkPoint& p = out.placed[k];
+    const Vec3 at = face.world(local);
+    if (p.found && (p.position - at).norm() <= 1e-12 * face.w()) return;
+    p.found = true;
+    p.position = at;
+    p.reason = "estimated";
+  };
+  for (int s : {+1, -1}) {
+    put(s > 0 ? Landmark::ear_root_L : Landmark::ear_root_R, face.ear_root(s));
+    put(s > 0 ? Landmark::nose_wing_L : Landmark::nose_wing_R, face.nose_wing(s));
+    put(s > 0 ? Landmark::brow_inner_L : Landmark::brow_inner_R, face.brow_inner(s));
+    put(s > 0 ? Landmark::brow_outer_L : Landmark::brow_outer_R, face.brow_outer(s));
+  }
+  put(Landmark::lip_upper_center, face.lip_upper());
+  put(Landmark::lip_lower_center, face.lip_lower());
   return out;
 }
 

@@ -19,18 +19,15 @@ double smoothstep(double x) {
   return x * x * (3 - 2 * x);
 }
 
-// Median length of the skin's edges: a blend narrower than a few edges is a seam.
-double median_skin_edge(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin) {
-  std::vector<double> e;
-  for (int v = 0; v < topo.vertex_count(); ++v)
-    if (skin[v] && topo.representative[v] == v)
-      topo.for_each_neighbour(v, [&](int u) {
-        if (u > v) e.push_back((mesh.vertices.row(v) - mesh.vertices.row(u)).norm());
-      });
-  if (e.empty()) return 0;
-  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
-  return e[e.size() / 2];
-}
+// The mandible's lower border: the chin's underside lies about one mouth
+// width (corner to corner) below the mouth on ICT's heads, the scan, the
+// sample head and the MediaPipe mask alike; in head widths or eye distances
+// the mask differs (its width is the face's, its outer eye corners are the
+// detector's least sure). The jaw's angles lie a little lower under the hinges.
+constexpr double kChinDrop = 1.1, kAngleExtra = 0.15;
+// In front of the hinges the weight rises over this band (head widths): the
+// skin over the ramus stretches; a narrow band folds it when the jaw turns.
+constexpr double kBehindBand = 0.08;
 
 }  // namespace
 
@@ -64,10 +61,19 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
   if (n.dot(f.up) < 0) n = -n;  // away from the jaw: upwards
   jaw.cut_normal = n;
   const Vec3 on_cut = jaw.hinge_R;
-  const double band = std::max(o.blend_band * w, 4.0 * median_skin_edge(mesh, topo, skin));
+  const double band = std::max(o.blend_band * w, 1.0 * median_edge_length(mesh, topo, skin));
   // Only what lies in front of the hinges is jaw; the neck behind them is not.
   Vec3 ahead_dir = f.front - f.front.dot(jaw.axis) * jaw.axis;
   ahead_dir.normalize();
+  // Nor is the throat below the mandible: its lower border runs from the
+  // chin's underside back to the jaw's angles; the skin under it stretches
+  // over o.neck_band W.
+  const double mouth_width = (corner_l - corner_r).norm();
+  const Vec3 chin_floor = mouth - kChinDrop * mouth_width * f.up;
+  const Vec3 angle_floor = 0.5 * (jaw.hinge_L + jaw.hinge_R) - (kChinDrop + kAngleExtra) * mouth_width * f.up;
+  Vec3 floor_normal = jaw.axis.cross(chin_floor - angle_floor).normalized();
+  if (floor_normal.dot(f.up) < 0) floor_normal = -floor_normal;
+  const double neck_band = o.neck_band * w;
   // Separate parts: rigid when wholly on the jaw's side (lower teeth,
   // tongue), still otherwise. The skin is weighted vertex by vertex.
   std::vector<char> part_below(static_cast<size_t>(topo.part_count), 1);
@@ -82,7 +88,8 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
     } else if (below > 0) {
       const Vec3& m = (p - jaw.hinge_L).norm() < (p - jaw.hinge_R).norm() ? jaw.hinge_L : jaw.hinge_R;
       weight = std::clamp((p - m).norm() / (chin_lip - m).norm(), 0.0, 1.0) * smoothstep(below / band) *
-               smoothstep((p - on_cut).dot(ahead_dir) / band);
+               smoothstep((p - on_cut).dot(ahead_dir) / (kBehindBand * w)) *
+               smoothstep(0.5 + (p - chin_floor).dot(floor_normal) / neck_band);
     }
     if (weight > 0) {
       jaw.vertices.push_back(v);
@@ -92,15 +99,20 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
   return jaw;
 }
 
-Points pose_jaw(const Points& rest, const JawRig& jaw, double angle) {
-  Points out = rest;
+void turn_jaw(Points& x, const JawRig& jaw, double angle) {
+  if (angle == 0) return;
   // Opening turns the chin down: about the axis R -> L, a positive turn
   // takes the front (up x axis) downwards.
   for (size_t i = 0; i < jaw.vertices.size(); ++i) {
     const Eigen::AngleAxisd turn(jaw.weights[i] * angle, jaw.axis);
     const int v = jaw.vertices[i];
-    out.row(v) = (jaw.hinge_R + turn * (rest.row(v).transpose() - jaw.hinge_R)).transpose();
+    x.row(v) = (jaw.hinge_R + turn * (x.row(v).transpose() - jaw.hinge_R)).transpose();
   }
+}
+
+Points pose_jaw(const Points& rest, const JawRig& jaw, double angle) {
+  Points out = rest;
+  turn_jaw(out, jaw, angle);
   return out;
 }
 

@@ -53,18 +53,23 @@ MuscleField sphincter_field(const SphincterMuscle& m, const Points& rest, const 
   return f;
 }
 
+void add_fields(Points& x, const std::vector<MuscleField>& fields, const std::vector<double>& contractions) {
+  const size_t n = std::min(fields.size(), contractions.size());
+  for (size_t k = 0; k < n; ++k) {
+    const double c = contractions[k];
+    if (c == 0) continue;
+    if (!std::isfinite(c)) throw InputError("the contraction of '" + fields[k].name + "' is not finite");
+    for (size_t i = 0; i < fields[k].vertices.size(); ++i)
+      x.row(fields[k].vertices[i]) += c * fields[k].displacement[i].transpose();
+  }
+}
+
 Points apply_fields(const Points& rest, const std::vector<MuscleField>& fields, const std::vector<double>& contractions) {
   if (contractions.size() != fields.size())
     throw InputError("one contraction per muscle: got " + std::to_string(contractions.size()) + " for " +
                      std::to_string(fields.size()) + " muscles");
   Points out = rest;
-  for (size_t k = 0; k < fields.size(); ++k) {
-    const double c = contractions[k];
-    if (c == 0) continue;
-    if (!std::isfinite(c)) throw InputError("the contraction of '" + fields[k].name + "' is not finite");
-    for (size_t i = 0; i < fields[k].vertices.size(); ++i)
-      out.row(fields[k].vertices[i]) += c * fields[k].displacement[i].transpose();
-  }
+  add_fields(out, fields, contractions);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "facerig/muscle_rig.hpp"
 
+#include <cmath>
+
 namespace facerig {
 
 namespace {
@@ -26,17 +28,30 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, cons
   // a little in front of or behind it, and a cone whose axis runs under the
   // skin reaches it only near its ends. On the surface the cone's axis
   // follows the skin (a chord of it), as Waters' vectors do.
+  // A midline muscle's ends stay on the midline (the nearest skin vertex may
+  // lie to one side of it, and the muscle would pull the face askew).
+  auto snap = [&](const Vec3& p) {
+    Vec3 q = on_skin(mesh, skin, p);
+    if (std::abs(frame.local(p).x()) <= 1e-9 * frame.width) q -= frame.left.dot(q - frame.nose) * frame.left;
+    return q;
+  };
   for (LinearMuscle& m : rig.muscles.linear) {
     const double length = (m.insertion - m.origin).norm();
-    m.origin = on_skin(mesh, skin, m.origin);
-    m.insertion = on_skin(mesh, skin, m.insertion);
+    m.origin = snap(m.origin);
+    m.insertion = snap(m.insertion);
     const double scale = (m.insertion - m.origin).norm() / length;
     m.falloff_start *= scale;
     m.falloff_end *= scale;
   }
-  for (const LinearMuscle& m : rig.muscles.linear) rig.fields.push_back(linear_field(m, mesh.vertices, &skin));
-  for (const SphincterMuscle& m : rig.muscles.sphincters) rig.fields.push_back(sphincter_field(m, mesh.vertices, &skin));
+  rig.fields = muscle_fields(mesh, skin, rig.muscles);
   return rig;
+}
+
+std::vector<MuscleField> muscle_fields(const Mesh& mesh, const std::vector<char>& skin, const FaceMuscles& muscles) {
+  std::vector<MuscleField> fields;
+  for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
+  for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
+  return fields;
 }
 
 }  // namespace facerig

@@ -139,4 +139,40 @@ std::vector<double> part_areas(const Mesh& mesh, const Topology& topo) {
   return area;
 }
 
+double median_edge_length(const Mesh& mesh, const Topology& topo, const std::vector<char>& mask) {
+  std::vector<double> e;
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (mask[v] && topo.representative[v] == v)
+      topo.for_each_neighbour(v, [&](int u) {
+        if (u > v && mask[u]) e.push_back((mesh.vertices.row(v) - mesh.vertices.row(u)).norm());
+      });
+  if (e.empty()) return 0;
+  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
+  return e[e.size() / 2];
+}
+
+std::vector<int> unwelded_parts(const Mesh& mesh, int* count) {
+  const int n = static_cast<int>(mesh.vertices.rows());
+  std::vector<int> up(static_cast<size_t>(n));
+  std::iota(up.begin(), up.end(), 0);
+  auto root = [&](int v) {
+    while (up[v] != v) v = up[v] = up[up[v]];
+    return v;
+  };
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+    for (int k = 1; k < 3; ++k) {
+      const int a = root(mesh.triangles(t, 0)), b = root(mesh.triangles(t, k));
+      if (a != b) up[std::max(a, b)] = std::min(a, b);
+    }
+  std::vector<int> id(static_cast<size_t>(n), -1), part(static_cast<size_t>(n));
+  int parts = 0;
+  for (int v = 0; v < n; ++v) {
+    int& r = id[root(v)];
+    if (r < 0) r = parts++;
+    part[v] = r;
+  }
+  if (count) *count = parts;
+  return part;
+}
+
 }  // namespace facerig

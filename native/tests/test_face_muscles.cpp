@@ -77,15 +77,21 @@ TEST(FaceMuscles, ZygomaticMajorFollowsThePaper) {
   const FaceMuscles m = place_face_muscles(l, frame());
   const LinearMuscle& z = m.linear.front();
   ASSERT_EQ(z.name, "zygomatic_major_L");
-  // From the ear root (on the bone, a little under the skin) to the mouth corner.
-  EXPECT_LT((z.origin - l[Landmark::ear_root_L].position).norm(), 0.05 * 16);
+  // From the cheekbone (on the bone, a little under the skin: in front of
+  // the ear root, below and outside the outer eye corner) to the mouth corner.
+  const Vec3 ear = l[Landmark::ear_root_L].position, eye = l[Landmark::eye_outer_L].position;
+  EXPECT_GT(z.origin.z(), ear.z());
+  EXPECT_LT(z.origin.z(), eye.z());
+  EXPECT_GT(z.origin.x(), eye.x());
+  EXPECT_LT(z.origin.x(), ear.x());
+  EXPECT_LT(z.origin.y(), eye.y());
   EXPECT_TRUE(z.insertion.isApprox(l[Landmark::mouth_corner_L].position));
   // The cone reaches the nose wing: its angle is the wing's angle from the muscle.
   const Vec3 a = (z.insertion - z.origin).normalized(), b = (l[Landmark::nose_wing_L].position - z.origin).normalized();
   EXPECT_NEAR(z.zone_angle, std::acos(a.dot(b)), 1e-9);
-  // Fall-off from c = 0.75 of the length; the corner itself moves towards the ear.
+  // Fall-off from c = 0.9 of the length; the corner itself moves towards the cheekbone.
   const double length = (z.insertion - z.origin).norm();
-  EXPECT_NEAR(z.falloff_start, 0.75 * length, 1e-9);
+  EXPECT_NEAR(z.falloff_start, 0.9 * length, 1e-9);
   Points at(1, 3);
   at.row(0) = z.insertion.transpose();
   const MuscleField f = linear_field(z, at);

@@ -89,19 +89,20 @@ TEST(Jaw, WeightsGrowFromTheHingesAndStopAtTheCut) {
   EXPECT_LE(w.at(mid), w.at(chin) + 1e-12);
 }
 
-TEST(Jaw, BlendsAcrossTheCutWithoutASeam) {
+TEST(Jaw, BlendsAcrossTheCutAndTheNeckBelow) {
   const Scene s = scene();
   const JawRig jaw = build_jaw(s.mesh, s.topo, s.skin, s.l, s.f);
   const auto w = weight_of(jaw);
-  // Neighbouring skin vertices never differ by more than the blend's
-  // steepest step (a smoothstep over four edges: 1.5 / 4), never by a jump.
-  double worst = 0;
-  for (int v = 0; v < s.topo.vertex_count(); ++v) {
-    if (!s.skin[v]) continue;
-    const double a = w.count(v) ? w.at(v) : 0.0;
-    s.topo.for_each_neighbour(v, [&](int u) { worst = std::max(worst, std::abs(a - (w.count(u) ? w.at(u) : 0.0))); });
-  }
-  EXPECT_LT(worst, 0.4);
+  // The mouth opens at the lip line: the cut blends over about an edge
+  // there (fused lips stretch one row of triangles), and the neck under the
+  // mandible fades out over a wide band (no fold under the chin).
+  int in_between = 0;
+  for (const auto& [v, x] : w) in_between += s.skin[v] && x > 0.05 && x < 0.95;
+  EXPECT_GT(in_between, 0);
+  const int throat = nearest(s.mesh, {0, -7.9, 1.0});
+  EXPECT_LT(w.count(throat) ? w.at(throat) : 0.0, 0.5);
+  const int chin = nearest(s.mesh, {0, -6.5, 4.6});
+  EXPECT_GT(w.at(chin), 0.9);
 }
 
 TEST(Jaw, LowerTeethFollowRigidlyUpperTeethStay) {

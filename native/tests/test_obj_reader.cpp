@@ -7,6 +7,7 @@
 #include <set>
 
 #include "facerig/obj_reader.hpp"
+#include "test_files.hpp"
 #include "test_meshes.hpp"
 
 namespace facerig {
@@ -14,26 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace facerig::testing;
-
-// A fresh folder under the system temp dir, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::temp_directory_path() / ("facerig_test_" + std::string(info->name()) + "_" +
-                                         std::to_string(reinterpret_cast<uintptr_t>(this)));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 void write(const fs::path& p, const std::string& text) {
   std::ofstream(p) << text;

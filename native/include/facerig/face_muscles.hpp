@@ -17,6 +17,9 @@ struct FaceMuscles {
   // Landmarks the placement had to estimate (missing ones: a face mask has no
   // ears, an untextured head no brows or lip centres), each with how.
   std::vector<std::string> estimated;
+  // The landmarks as placed: the given ones, and those the placement
+  // estimated (found = true, reason "estimated").
+  Landmarks placed;
 };
 
 // Every muscle from the 21 landmarks in the head frame `f`; all lengths are

@@ -14,9 +14,12 @@ struct JawOptions {
   // The skin is cut by the plane through both hinges and the middle of the
   // mouth slit, and by the plane through the hinges facing front (the neck
   // behind them stays); the weight blends in over this band (in head widths,
-  // at least four of the skin's edges) on the jaw's side, so closed lips
+  // at least one of the skin's edges) on the jaw's side, so fused lips
   // stretch instead of tearing.
-  double blend_band = 0.03;
+  double blend_band = 0.005;
+  // Below the mandible's lower border the weight fades to nothing over this
+  // band (head widths): the throat stretches, the neck stays.
+  double neck_band = 0.20;
 };
 
 struct JawRig {
@@ -41,5 +44,7 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
 // The rest positions with the jaw opened by `angle` radians (positive opens:
 // the chin goes down and back), each vertex turned by weight * angle about the axis.
 Points pose_jaw(const Points& rest, const JawRig& jaw, double angle);
+// The same in place, on vertices that may already be posed otherwise.
+void turn_jaw(Points& positions, const JawRig& jaw, double angle);
 
 }  // namespace facerig

@@ -74,4 +74,9 @@ MuscleField sphincter_field(const SphincterMuscle& m, const Points& rest, const 
 // real number; 0 leaves the field out). Deterministic: fields are added in order.
 Points apply_fields(const Points& rest, const std::vector<MuscleField>& fields, const std::vector<double>& contractions);
 
+// The same in place on positions that may be posed already; contractions
+// past the last field, or fields past the last contraction, are left out.
+// Throws InputError on a contraction that is not finite.
+void add_fields(Points& positions, const std::vector<MuscleField>& fields, const std::vector<double>& contractions);
+
 }  // namespace facerig

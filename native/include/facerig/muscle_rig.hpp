@@ -18,4 +18,8 @@ struct MuscleRig {
 MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, const Landmarks& landmarks,
                            const HeadFrame& frame);
 
+// The fields of muscles already placed (read back from a rig file, edited by
+// hand) over the skin vertices, in FaceMuscles' order.
+std::vector<MuscleField> muscle_fields(const Mesh& mesh, const std::vector<char>& skin, const FaceMuscles& muscles);
+
 }  // namespace facerig

@@ -41,6 +41,16 @@ std::vector<double> part_areas(const Mesh& mesh, const Topology& topo);
 // Per part: 1 when the part has no open boundary (an eyeball, a tooth).
 std::vector<char> closed_parts(const Topology& topo);
 
+// Median length of the edges between the masked representatives (0 when
+// there are none): the mesh's own scale for "a few edges", so that blends and
+// gaps never get narrower than the triangles they cross.
+double median_edge_length(const Mesh& mesh, const Topology& topo, const std::vector<char>& mask);
+
+// Connected parts as the triangles index them, nothing welded (a model's own
+// pieces: lashes or shells snapped onto the skin stay apart); part id per
+// vertex, ids 0 .. count-1, in order of first vertex.
+std::vector<int> unwelded_parts(const Mesh& mesh, int* count = nullptr);
+
 // A tolerance that welds only what is really coincident, for any scale.
 double default_weld_tolerance(const Mesh& mesh);
 

@@ -1,0 +1,124 @@
+"""The muscle rig through the bindings and the CLI: muscles, jaw, eyelids,
+presets, and the rig checks of scripts/rig_checks.py (smile, mouth open,
+surprise, anger, disgust, blink, nothing far away moves, no flips, mirror
+symmetry) on the sample head and, when ../shared is there, on real heads."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import helpers
+from facerig import native
+
+sys.path.insert(0, os.path.join(helpers.ROOT, "scripts"))
+import rig_checks  # noqa: E402
+
+# Checks a head does not meet yet, each with the bound it must still keep
+# (so a regression fails) and why. Everything else must pass outright.
+KNOWN_SHORTFALLS = {
+    # The fixture's outer eye corners droop: its rims fall steeply there and
+    # the closed rims stay 1.2 % IOD apart 6 % from the corner.
+    ("sample_head.obj", "blink"): (1.5, "gap, % IOD"),
+    ("sample_head.obj", "no_flip"): (2, "triangles, at the inner eye corner in a blink"),
+    # ICT's eye occlusion shells, tear lines and lash cards are welded to
+    # its lids and fold as the lids close; 14 face triangles fold with them.
+    ("neutral.obj", "no_flip"): (400, "triangles, blink (lashes, occlusion) and sadness"),
+}
+
+
+def check_head(test, path, symmetric=False):
+    head = rig_checks.Head(path)
+    for r in rig_checks.run_checks(head, symmetric):
+        with test.subTest(head=head.name, check=r.check):
+            known = KNOWN_SHORTFALLS.get((head.name, r.check))
+            if known:
+                test.assertLessEqual(r.value, known[0], "%s (%s): %s" % (r.check, known[1], r.detail))
+            else:
+                test.assertTrue(r.passed, "%s: %s" % (r.check, r.detail))
+    return head
+
+
+class SampleHeadRigTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.obj, _ = helpers.sample_head()
+        cls.module = native.get()
+
+    def test_checks(self):
+        head = check_head(self, self.obj)
+        self.assertEqual(len(head.rig.muscle_names), 34)
+        self.assertTrue(all(len(f["vertices"]) > 0 for f in head.rig.fields()))
+
+    def test_blink_closes_on_the_eyeball_and_jaw_holds_the_chin(self):
+        head = rig_checks.Head(self.obj)
+        for side in "LR":
+            lid = head.rig.eyelid(side)
+            self.assertEqual(lid["centre_from"], "eyeball part")
+            self.assertGreater(len(lid["upper_rim"]), 3)
+            open_gap = head.rig.eyelid_gap(head.rest, side)
+            closed = head.rig.evaluate(head.rest, **{"blink_" + side: 1.0})
+            self.assertLess(head.rig.eyelid_gap(closed, side), 0.15 * open_gap)
+        jaw = head.rig.jaw
+        weights = dict(zip(jaw["vertices"].tolist(), jaw["weights"].tolist()))
+        self.assertGreater(weights.get(rig_checks.chin_vertex(head), 0.0), 0.99)
+        for name in ("nose_tip", "eye_inner_L", "brow_outer_R"):
+            self.assertNotIn(head.mark(name)["vertex"], weights, name)
+
+    def test_cli_rig_and_pose_agree_with_the_module(self):
+        head = rig_checks.Head(self.obj)
+        with tempfile.TemporaryDirectory() as tmp:
+            rig_path, posed = os.path.join(tmp, "rig.json"), os.path.join(tmp, "smile.obj")
+            subprocess.run([helpers.FACERIG_CLI, "rig", self.obj, "-o", rig_path], check=True, capture_output=True)
+            with open(rig_path) as f:
+                doc = json.load(f)
+            self.assertEqual(doc["format"], "facerig-rig")
+            self.assertEqual(len(doc["muscles"]), 34)
+            run = subprocess.run([helpers.FACERIG_CLI, "pose", self.obj, "--rig", rig_path, "--expression", "smile",
+                                  "--set", "blink_L=1", "-o", posed], capture_output=True, text=True)
+            self.assertEqual(run.returncode, 0, run.stderr)
+            got = self.module.read_obj(posed)["vertices"]
+            rig = self.module.rig_from_json(open(rig_path).read(), head.rest, head.triangles)
+            want = rig.evaluate(head.rest, controls=dict(head.presets["smile"], blink_L=1.0))
+            self.assertLess(np.abs(got - want).max(), 1e-6 * head.iod)
+            self.assertGreater(np.abs(got - head.rest).max(), 0.01 * head.iod)
+            bad = subprocess.run([helpers.FACERIG_CLI, "pose", self.obj, "--rig", rig_path, "--set", "no_such=1",
+                                  "-o", posed], capture_output=True, text=True)
+            self.assertEqual(bad.returncode, 1)
+            self.assertIn("no control named 'no_such'", bad.stderr)
+
+    def test_user_data_is_not_touched_and_bad_arguments_are_refused(self):
+        head = rig_checks.Head(self.obj)
+        rest = head.rest.copy()
+        head.rig.evaluate(head.rest, controls={"zygomatic_major": 1.0})
+        self.assertTrue(np.array_equal(rest, head.rest))
+        with self.assertRaises(ValueError):
+            head.rig.evaluate(head.rest[:10])
+        with self.assertRaises(ValueError):
+            head.rig.evaluate(head.rest, controls={"not_a_muscle": 1.0})
+        with self.assertRaises(ValueError):
+            head.rig.evaluate(head.rest, contractions=np.zeros(3))
+
+
+class SharedHeadsRigTest(unittest.TestCase):
+    def path(self, rel):
+        p = os.path.join(helpers.SHARED, "data", rel)
+        if not os.path.isfile(p):
+            self.skipTest("../shared not found: %s (real-head rig checks skipped)" % rel)
+        return p
+
+    def test_ict_neutral_is_symmetric_and_passes(self):
+        check_head(self, self.path("ict_facekit/neutral.obj"), symmetric=True)
+
+    def test_scan_passes(self):
+        check_head(self, self.path("lee_perry_smith/lee_perry_smith.obj"))
+
+    def test_mediapipe_mask_passes(self):
+        check_head(self, self.path("mediapipe_canonical/canonical_face_model.obj"))
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,76 @@
+#pragma once
+// The eyelids: upper and lower lid turn about the eye's centre until their
+// rims meet (a blink). Like the jaw (paper 3.3) a rotation with per-vertex
+// amounts; unlike a muscle it is not linear in its control, so it is stored
+// as a turn per vertex and applied by `blink`.
+#include <string>
+#include <vector>
+
+#include "facerig/frame.hpp"
+#include "facerig/landmarks.hpp"
+#include "facerig/topology.hpp"
+
+namespace facerig {
+
+struct EyelidOptions {
+  // Skin farther than (1 + lid_clearance) * R from the eye's centre is the
+  // lids' surface; skin nearer lies on the eyeball (conjunctiva, tear line,
+  // the occlusion shells film heads weld to the lids) and is not a rim.
+  double lid_clearance = 0.02;
+  // Where the rims meet, as a share of the opening above the lower rim (the
+  // upper lid does most of a blink).
+  double meet = 0.1;
+  // What lies between the rims closes to this share of the opening, so that
+  // nothing collapses to zero area.
+  double squeeze = 0.01;
+  // The upper and lower lids' turns fade (raised cosine) to nothing this many
+  // radians beyond their rims (the lid crease, the lid-cheek junction).
+  double upper_span = 0.9, lower_span = 0.6;
+  // Full turn within inner_reach * R of the centre, none beyond outer_reach * R
+  // (the brow and cheek bones stay).
+  double inner_reach = 1.45, outer_reach = 2.0;
+  // The opening is looked for this share of the corner distance beyond each corner.
+  double corner_margin = 0.2;
+};
+
+struct Eyelid {
+  Vec3 centre = Vec3::Zero();  // the turns' pivot: the eyeball's centre
+  Vec3 axis = -Vec3::UnitX();  // unit, the frame's right (-left): a positive turn lifts the front
+  double radius = 0;           // the eyeball's
+  std::string centre_from;     // "eyeball part" or "estimated from the eye corners"
+  std::vector<int> eyeball_parts;  // parts of the mesh that are this eyeball (they never move)
+  std::vector<int> vertices;   // the vertices a blink moves
+  std::vector<double> turn;    // one each: radians at a full blink (negative: down)
+  std::vector<double> stretch; // one each: relative change of the distance to the centre at a full blink
+  std::vector<int> upper_rim, lower_rim;  // the rims' vertices, in order along the axis
+  std::string note;            // when nothing moves: why (no opening: the eye is modelled closed)
+};
+
+struct EyelidRig {
+  Eyelid left, right;
+};
+
+// Finds each eye's pivot (the fitted sphere of the eyeball part near the eye
+// corners when there is one, else estimated from the corners) and its
+// opening: in the chart of (position along the axis, angle about it) the
+// lids' skin leaves a gap where the eyeball shows (an eye hole, or the
+// eyeball behind the lid margins); its edges per column are the rims. Every
+// lid vertex turns so that the rims meet at `meet` of the opening, fading
+// with its angle beyond its rim and its distance from the centre. An eye
+// modelled closed has no gap: its lid gets no vertices and a note. Throws
+// InputError when the eye corners are missing.
+EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                        const Landmarks& landmarks, const HeadFrame& frame, const EyelidOptions& options = {});
+
+// Turns each of the lid's vertices by amount * turn about the axis through
+// the centre and scales its distance from the centre by 1 + amount * stretch
+// (amount 1: closed; 0: as modelled). The stretch only matches the two rims'
+// distances (a few per cent), so lid skin outside the eyeball stays outside.
+void blink(Points& positions, const Eyelid& lid, double amount);
+
+// How far from closed the eye is at `positions`: the largest distance between
+// the upper and the lower rim (polylines in axis order) at the same place
+// along the axis, over the opening less 5 % at each corner. 0 without rims.
+double eyelid_gap(const Points& positions, const Eyelid& lid);
+
+}  // namespace facerig

@@ -1,0 +1,35 @@
+#pragma once
+// An exactly mirrored head gets an exactly mirrored rig. Modelled heads
+// (base meshes, ICT's neutral) are symmetric to the last digit while the
+// detector finds each side's landmarks on its own, a few millimetres apart;
+// a rig placed from those would smile lopsided on a symmetric face.
+#include "facerig/frame.hpp"
+#include "facerig/landmarks.hpp"
+
+namespace facerig {
+
+struct ExactMirror {
+  bool found = false;
+  Vec3 point = Vec3::Zero(), normal = Vec3::UnitX();  // the mirror plane (normal: the frame's left)
+  double misfit = 0;  // median distance from a mirrored skin vertex to the nearest skin vertex, in median edges
+};
+
+// The skin's mirror plane refined from the frame's by pairing mirrored
+// vertices with their nearest neighbours; found when the median misfit is
+// under `tolerance` median edges (a scan's is near one edge, a mirrored
+// model's near zero).
+// edge: the skin's median edge length (median_edge_length).
+ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                         const HeadFrame& frame, double edge, double tolerance = 0.05);
+
+// Each left/right pair replaced by the mean of itself and its partner's
+// mirror image (a missing partner by the mirror image of the one found),
+// midline points moved onto the plane. Vertex indices are kept.
+Landmarks mirror_averaged(const Landmarks& landmarks, const ExactMirror& mirror);
+
+// The frame with its left axis the mirror plane's normal and its nose tip on
+// the plane (up and front turned the least to stay orthonormal), so that
+// offsets to either side are mirror images.
+HeadFrame mirrored_frame(const HeadFrame& frame, const ExactMirror& mirror);
+
+}  // namespace facerig

@@ -1,0 +1,414 @@
+#include "facerig/eyelids.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "facerig/sphere_fit.hpp"
+
+namespace facerig {
+namespace {
+
+constexpr const char* kFitted = "eyeball part";
+constexpr double kGapTrim = 0.05;
+constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)  // eyelid_gap leaves out this share of the opening at each corner
+
+// A vertex in the eye's chart: along the axis, the angle about it (0 straight
+// ahead, positive up) and the distance from the centre.
+struct Chart {
+  double s, theta, r;
+};
+
+Chart chart(const Vec3& p, const Eyelid& lid, const HeadFrame& f) {
+  const Vec3 d = p - lid.centre;
+  return {d.dot(lid.axis), std::atan2(d.dot(f.up), d.dot(f.front)), d.norm()};
+}
+
+// 1 at t <= 0, 0 at t >= 1, a raised cosine between (no kink where it ends).
+double fade(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  return 0.5 * (1 + std::cos(M_PI * t));
+}
+
+// Per-part vertex lists.
+std::vector<std::vector<int>> vertices_by_part(const Topology& topo) {
+  std::vector<std::vector<int>> out(static_cast<size_t>(topo.part_count));
+  for (int v = 0; v < topo.vertex_count(); ++v) out[topo.part[v]].push_back(v);
+  return out;
+}
+
+Points rows(const Points& all, const std::vector<int>& idx) {
+  Points p(static_cast<Eigen::Index>(idx.size()), 3);
+  for (size_t i = 0; i < idx.size(); ++i) p.row(static_cast<Eigen::Index>(i)) = all.row(idx[i]);
+  return p;
+}
+
+// The eyeball: the largest sphere-like part (RMS misfit under 5 % of its
+// radius, radius 0.3-0.9 of the corner distance) centred near where the
+// corners put the eye; with it every part inside that sphere (iris, cornea,
+// lens). Without one the centre sits a third of the corner distance behind
+// the corners' midpoint and a little above it, radius 0.55 of the distance
+// (an adult's 12 mm eyeball in a 22 mm wide eye opening; ICT's eyes agree).
+void place_eyeball(Eyelid& lid, const Mesh& mesh, const std::vector<std::vector<int>>& parts,
+                   const std::vector<char>& skin, const Vec3& inner, const Vec3& outer, const HeadFrame& f) {
+  const double span = (outer - inner).norm();
+  const Vec3 guess = 0.5 * (inner + outer) + 0.1 * span * f.up - 0.33 * span * f.front;
+  lid.centre = guess;
+  lid.radius = 0.55 * span;
+  lid.centre_from = "estimated from the eye corners";
+  double best = 0;
+  for (size_t k = 0; k < parts.size(); ++k) {
+    if (parts[k].size() < 20 || skin[parts[k].front()]) continue;
+    const Sphere s = fit_sphere(rows(mesh.vertices, parts[k]));
+    if (s.radius < 0.3 * span || s.radius > 0.9 * span || s.rms_error > 0.05 * s.radius) continue;
+    if ((s.centre - guess).norm() > 0.5 * span || s.radius <= best) continue;
+    best = s.radius;
+    lid.centre = s.centre;
+    lid.radius = s.radius;
+    lid.centre_from = kFitted;
+  }
+  if (best == 0) return;  // a guessed sphere says nothing about which parts are the eye
+  for (size_t k = 0; k < parts.size(); ++k) {
+    if (parts[k].empty() || skin[parts[k].front()]) continue;
+    bool inside = true;
+    for (int v : parts[k]) inside &= (mesh.vertices.row(v).transpose() - lid.centre).norm() <= 1.1 * lid.radius;
+    if (inside) lid.eyeball_parts.push_back(static_cast<int>(k));
+  }
+}
+
+struct RimNode {
+  double s, theta, r;
+  int vertex;  // -1 for the closing nodes at the opening's ends
+};
+
+// The rim's angle and distance from the centre at s, interpolated between
+// its nodes (clamped to the ends).
+std::pair<double, double> rim_at(const std::vector<RimNode>& rim, double s) {
+  auto hi = std::lower_bound(rim.begin(), rim.end(), s, [](const RimNode& n, double x) { return n.s < x; });
+  if (hi == rim.begin()) return {hi->theta, hi->r};
+  if (hi == rim.end()) return {rim.back().theta, rim.back().r};
+  const auto lo = hi - 1;
+  const double t = hi->s > lo->s ? (s - lo->s) / (hi->s - lo->s) : 0.0;
+  return {lo->theta + t * (hi->theta - lo->theta), lo->r + t * (hi->r - lo->r)};
+}
+
+// The rim as a function of s: where it runs almost straight up or down (at
+// the corners, round the caruncle) several of its vertices share one s, and
+// only the one nearest the opening bounds it there (the others lie on the
+// lid beyond it). Drops every node with a nearer one closer along s than
+// half the rim's usual spacing.
+std::vector<RimNode> envelope(const std::vector<RimNode>& rim, bool upper) {
+  std::vector<double> step;
+  for (size_t i = 1; i < rim.size(); ++i) step.push_back(rim[i].s - rim[i - 1].s);
+  if (step.empty()) return rim;
+  std::nth_element(step.begin(), step.begin() + static_cast<long>(step.size() / 2), step.end());
+  const double near = 0.5 * step[step.size() / 2];
+  std::vector<RimNode> out;
+  for (const RimNode& a : rim) {
+    bool beaten = false;
+    for (const RimNode& b : rim)
+      beaten |= &a != &b && std::abs(a.s - b.s) < near && (upper ? b.theta < a.theta : b.theta > a.theta);
+    if (!beaten) out.push_back(a);
+  }
+  return out;
+}
+
+// Fewest-edges path from `from` to `to` avoiding `blocked`, ends included;
+// empty when there is none.
+std::vector<int> shortest_path(const std::unordered_map<int, std::vector<int>>& next, int from, int to,
+                               const std::unordered_set<int>& blocked) {
+  std::unordered_map<int, int> came{{from, from}};
+  std::deque<int> queue{from};
+  while (!queue.empty() && !came.count(to)) {
+    const int v = queue.front();
+    queue.pop_front();
+    const auto it = next.find(v);
+    if (it == next.end()) continue;
+    for (int u : it->second)
+      if (!came.count(u) && !blocked.count(u)) {
+        came[u] = v;
+        queue.push_back(u);
+      }
+  }
+  if (!came.count(to)) return {};
+  std::vector<int> path{to};
+  while (path.back() != from) path.push_back(came[path.back()]);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+// The opening: where the lids' outer surface has no triangles. Its rims are
+// the boundary edges of the outer lid triangles (those whose corners all lie
+// on the lid surface, outside the eyeball, near the eye); the largest
+// connected set of them, split by the line between its ends into the upper
+// and the lower rim. A hole in the skin (an eye
+// modelled without a socket) is such an opening too; lids modelled closed
+// have none.
+bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& lid_skin, const HeadFrame& f,
+               const Chart& inner, const Chart& outer, bool fitted, const EyelidOptions& o,
+               std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid) {
+  const double span = std::abs(outer.s - inner.s);
+  const double lo = std::min(inner.s, outer.s) - o.corner_margin * span;
+  const double hi = std::max(inner.s, outer.s) + o.corner_margin * span;
+  const int n = topo.vertex_count();
+  std::vector<Chart> at(static_cast<size_t>(n));
+  std::vector<char> outside(static_cast<size_t>(n), 0);
+  // Without an eyeball part the sphere is a guess: only holes are openings.
+  const double clear = fitted ? (1 + o.lid_clearance) * lid.radius : 0.0;
+  for (int v = 0; v < n; ++v) {
+    if (!lid_skin[v] || topo.representative[v] != v) continue;
+    const Vec3 p = mesh.vertices.row(v).transpose();
+    const double r = (p - lid.centre).norm();
+    at[v] = r < 2 * o.outer_reach * lid.radius ? chart(p, lid, f) : Chart{0, 0, r};  // (far: only r is looked at)
+    outside[v] = r > clear;  // no other limit here: a limit would cut edges that look like rims
+  }
+  // Edges of the outer triangles, and how many of those triangles share each.
+  std::vector<long long> edges;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    if (!outside[c[0]] || !outside[c[1]] || !outside[c[2]] || c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
+    // Far from the eye no edge can be a rim (those lie within inner_reach);
+    // leaving such triangles out cuts no rim candidate's neighbour.
+    if (std::min({at[c[0]].r, at[c[1]].r, at[c[2]].r}) > o.outer_reach * lid.radius) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int a = std::min(c[k], c[(k + 1) % 3]), b = std::max(c[k], c[(k + 1) % 3]);
+      edges.push_back(static_cast<long long>(a) * n + b);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  // Boundary edges near the corner line: the rim candidates, joined into sets.
+  std::vector<int> group(static_cast<size_t>(n));
+  for (int v = 0; v < n; ++v) group[v] = v;
+  auto root = [&](int v) {
+    while (group[v] != v) v = group[v] = group[group[v]];
+    return v;
+  };
+  std::vector<char> on_rim(static_cast<size_t>(n), 0);
+  std::vector<std::pair<int, int>> rim_edges;
+  for (size_t i = 0; i < edges.size();) {
+    size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i == 1) {
+      const int a = static_cast<int>(edges[i] / n), b = static_cast<int>(edges[i] % n);
+      const double s = 0.5 * (at[a].s + at[b].s);
+      // (Edges the zone's own limits cut are not rims: those lie at the
+      // reach, or straight above or below the centre.)
+      if (s > lo && s < hi && std::max(at[a].r, at[b].r) < o.inner_reach * lid.radius &&
+          std::max(std::abs(at[a].theta), std::abs(at[b].theta)) < kRimAngle) {
+        on_rim[a] = on_rim[b] = 1;
+        group[root(a)] = root(b);
+        rim_edges.emplace_back(a, b);
+      }
+    }
+    i = j;
+  }
+  std::vector<int> size(static_cast<size_t>(n), 0);
+  int best = -1;
+  for (int v = 0; v < n; ++v)
+    if (on_rim[v] && ++size[root(v)] > (best < 0 ? 0 : size[best])) best = root(v);
+  if (best < 0 || size[best] < 4) return false;
+  // Split at the opening's own corners (its ends along the axis), not the
+  // landmarks': a corner landmark a little off would cut through a rim.
+  int first = -1, last = -1;
+  for (int v = 0; v < n; ++v) {
+    if (!on_rim[v] || root(v) != best) continue;
+    if (first < 0 || at[v].s < at[first].s) first = v;
+    if (last < 0 || at[v].s > at[last].s) last = v;
+  }
+  // Round a loop the two ways from one end to the other are the rims, the
+  // higher one the upper (an opening whose outer corner droops below the
+  // inner one is no problem); what lies on neither way (a spur) goes by the
+  // line between the ends.
+  std::unordered_map<int, std::vector<int>> next;
+  for (const auto& [a, b] : rim_edges)
+    if (root(a) == best) next[a].push_back(b), next[b].push_back(a);
+  // A loop cut open by the search's ends (a corner beyond it): close it.
+  std::vector<int> ends;
+  for (const auto& [v, around] : next)
+    if (around.size() == 1) ends.push_back(v);
+  if (ends.size() == 2) next[ends[0]].push_back(ends[1]), next[ends[1]].push_back(ends[0]);
+  const std::vector<int> one = shortest_path(next, first, last, {});
+  std::vector<int> other;
+  if (one.size() > 2) other = shortest_path(next, first, last, {one.begin() + 1, one.end() - 1});
+  std::unordered_map<int, int> way;  // 1: on the higher way, -1: on the lower
+  if (!other.empty()) {
+    auto mean_theta = [&](const std::vector<int>& p) {
+      double sum = 0;
+      for (int v : p) sum += at[v].theta;
+      return sum / static_cast<double>(p.size());
+    };
+    const bool one_up = mean_theta(one) > mean_theta(other);
+    for (int v : one) way[v] = one_up ? 1 : -1;
+    for (int v : other) way[v] = one_up ? -1 : 1;
+  }
+  const Chart a = at[first], b = at[last];
+  for (int v = 0; v < n; ++v) {
+    if (!on_rim[v] || root(v) != best || v == first || v == last) continue;
+    const auto w = way.find(v);
+    const double line = a.theta + (at[v].s - a.s) / std::max(b.s - a.s, 1e-300) * (b.theta - a.theta);
+    const bool up = w != way.end() ? w->second > 0 : at[v].theta > line;
+    (up ? upper : lower).push_back({at[v].s, at[v].theta, at[v].r, v});
+  }
+  if (upper.size() < 2 || lower.size() < 2) return false;
+  auto by_s = [](const RimNode& a, const RimNode& b) { return a.s < b.s; };
+  std::sort(upper.begin(), upper.end(), by_s);
+  std::sort(lower.begin(), lower.end(), by_s);
+  for (const RimNode& n : upper) lid.upper_rim.push_back(n.vertex);
+  for (const RimNode& n : lower) lid.lower_rim.push_back(n.vertex);
+  upper = envelope(upper, true);
+  lower = envelope(lower, false);
+  // The rims meet at the opening's ends (its corners as the mesh has them).
+  for (bool first : {true, false}) {
+    const RimNode& u = first ? upper.front() : upper.back();
+    const RimNode& l = first ? lower.front() : lower.back();
+    const RimNode& end = (first ? u.s < l.s : u.s > l.s) ? u : l;
+    const RimNode corner{end.s, end.theta, end.r, -1};
+    auto& other = &end == &u ? lower : upper;
+    other.insert(first ? other.begin() : other.end(), corner);
+  }
+  return true;
+}
+
+Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                    const std::vector<char>& lid_skin, const std::vector<std::vector<int>>& parts, const Vec3& inner, const Vec3& outer,
+                    const HeadFrame& f, const EyelidOptions& o) {
+  Eyelid lid;
+  lid.axis = -f.left;  // about the right: a positive turn takes the front up
+  place_eyeball(lid, mesh, parts, skin, inner, outer, f);
+  std::vector<RimNode> upper, lower;
+  if (!find_rims(mesh, topo, lid_skin, f, chart(inner, lid, f), chart(outer, lid, f),
+                 lid.centre_from == kFitted, o, upper, lower, lid)) {
+    lid.note = "no opening between the lids (the eye is modelled closed): a blink moves nothing";
+    return lid;
+  }
+  const double s_lo = upper.front().s, s_hi = upper.back().s;
+  const double lid_limit = lid.centre_from == kFitted ? (1 + o.lid_clearance) * lid.radius : lid.radius;
+  std::unordered_set<int> on_rim(lid.upper_rim.begin(), lid.upper_rim.end());
+  on_rim.insert(lid.lower_rim.begin(), lid.lower_rim.end());
+  const double e = o.squeeze;
+  for (int v = 0; v < topo.vertex_count(); ++v) {
+    if (!skin[v]) continue;
+    const Vec3 p = mesh.vertices.row(v).transpose();
+    if ((p - lid.centre).squaredNorm() >= std::pow(o.outer_reach * lid.radius, 2)) continue;
+    const Chart c = chart(p, lid, f);
+    if (c.s <= s_lo || c.s >= s_hi || c.r >= o.outer_reach * lid.radius || std::abs(c.theta) > M_PI / 2) continue;
+    const auto [tu, ru] = rim_at(upper, c.s);
+    const auto [tl, rl] = rim_at(lower, c.s);
+    const double opening = tu - tl;
+    if (opening <= 0) continue;
+    // The rims meet in angle and in distance from the centre (one lid is
+    // thicker than the other).
+    const double meet = tl + o.meet * opening, r_meet = rl + o.meet * (ru - rl);
+    double turn, lift;
+    if (on_rim.count(v)) {  // a rim vertex meets the other rim exactly, wherever its own zigzag puts it
+      turn = meet - c.theta;
+      lift = r_meet - c.r;
+    } else if (c.theta >= tu) {
+      const double w = fade((c.theta - tu) / o.upper_span);
+      turn = -(1 - e) * (1 - o.meet) * opening * w;
+      lift = (r_meet - ru) * w;
+    } else if (c.theta <= tl) {
+      const double w = fade((tl - c.theta) / o.lower_span);
+      turn = (1 - e) * o.meet * opening * w;
+      lift = (r_meet - rl) * w;
+    } else {  // between the rims: closes onto the meeting line
+      const double t = (c.theta - tl) / opening;
+      turn = (1 - e) * (meet - c.theta);
+      lift = (1 - t) * (r_meet - rl) + t * (r_meet - ru);
+    }
+    // Full within inner_reach, and eased in over the opening's last few per
+    // cent at each corner, where it closes over a short way and would fold.
+    const double ends = std::min(c.s - s_lo, s_hi - c.s) / (kGapTrim * (s_hi - s_lo));
+    const double reach = fade((c.r / lid.radius - o.inner_reach) / (o.outer_reach - o.inner_reach)) * (1 - fade(ends));
+    turn *= reach;
+    // Matching the rims' distances never takes skin into the eyeball: none
+    // goes nearer than the lid surface's own limit, nor nearer at all from inside it.
+    lift = std::max(lift * reach, std::min(0.0, lid_limit - c.r));
+    if (std::abs(turn) < 1e-9) continue;
+    lid.vertices.push_back(v);
+    lid.turn.push_back(turn);
+    lid.stretch.push_back(c.r > 0 ? lift / c.r : 0.0);
+  }
+  return lid;
+}
+
+// The rim's point at s (its vertices ordered by s at x), interpolated.
+Vec3 rim_point(const Points& x, const std::vector<std::pair<double, int>>& rim, double s) {
+  auto hi = std::lower_bound(rim.begin(), rim.end(), std::make_pair(s, -1));
+  if (hi == rim.begin()) return x.row(hi->second).transpose();
+  if (hi == rim.end()) return x.row(rim.back().second).transpose();
+  const auto lo = hi - 1;
+  const double t = hi->first > lo->first ? (s - lo->first) / (hi->first - lo->first) : 0.0;
+  return ((1 - t) * x.row(lo->second) + t * x.row(hi->second)).transpose();
+}
+
+
+// The lids' own surface: the skin's largest part before welding. Film heads
+// weld eye occlusion shells, tear lines and lashes to the lid margins (ICT's
+// do), and a shell across the opening would hide it; as modelled those are
+// separate pieces. A mesh whose triangles are not shared before welding (a
+// triangle soup) keeps the welded skin.
+std::vector<char> lid_surface(const Mesh& mesh, const std::vector<char>& skin) {
+  int parts = 0;
+  const std::vector<int> part = unwelded_parts(mesh, &parts);
+  std::vector<int> count(static_cast<size_t>(parts), 0);
+  int skin_count = 0;
+  for (size_t v = 0; v < part.size(); ++v)
+    if (skin[v]) ++count[static_cast<size_t>(part[v])], ++skin_count;
+  const int main = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+  if (2 * count[static_cast<size_t>(main)] < skin_count) return skin;
+  std::vector<char> lid(skin.size(), 0);
+  for (size_t v = 0; v < part.size(); ++v) lid[v] = skin[v] && part[v] == main;
+  return lid;
+}
+
+}  // namespace
+
+EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& l,
+                        const HeadFrame& f, const EyelidOptions& o) {
+  for (Landmark k : {Landmark::eye_inner_L, Landmark::eye_outer_L, Landmark::eye_inner_R, Landmark::eye_outer_R})
+    if (!l[k].found)
+      throw InputError(std::string("the eyelids need the eye corners; ") + landmark_name(k) + " is missing");
+  const auto parts = vertices_by_part(topo);
+  const std::vector<char> lid_skin = lid_surface(mesh, skin);
+  EyelidRig rig;
+  rig.left = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_L].position,
+                          l[Landmark::eye_outer_L].position, f, o);
+  rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
+                           l[Landmark::eye_outer_R].position, f, o);
+  return rig;
+}
+
+void blink(Points& x, const Eyelid& lid, double amount) {
+  if (amount == 0) return;
+  for (size_t i = 0; i < lid.vertices.size(); ++i) {
+    const Eigen::AngleAxisd turn(amount * lid.turn[i], lid.axis);
+    const int v = lid.vertices[i];
+    x.row(v) = (lid.centre + (1 + amount * lid.stretch[i]) * (turn * (x.row(v).transpose() - lid.centre))).transpose();
+  }
+}
+
+double eyelid_gap(const Points& x, const Eyelid& lid) {
+  if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return 0;
+  auto ordered = [&](const std::vector<int>& rim) {
+    std::vector<std::pair<double, int>> out;
+    for (int v : rim) out.emplace_back((x.row(v).transpose() - lid.centre).dot(lid.axis), v);
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const auto upper = ordered(lid.upper_rim), lower = ordered(lid.lower_rim);
+  // Across the opening, corners left out: there the rims already meet (round
+  // the caruncle they run up and down, and "across" has no meaning).
+  const double lo = std::max(upper.front().first, lower.front().first);
+  const double hi = std::min(upper.back().first, lower.back().first);
+  const double trim = kGapTrim * (hi - lo);
+  double gap = 0;
+  for (const auto* rim : {&upper, &lower})
+    for (const auto& [s, v] : *rim)
+      if (s > lo + trim && s < hi - trim) gap = std::max(gap, (rim_point(x, upper, s) - rim_point(x, lower, s)).norm());
+  return gap;
+}
+
+}  // namespace facerig

@@ -1,0 +1,113 @@
+#include "facerig/face_rig.hpp"
+
+#include <cmath>
+
+#include "facerig/mirror_landmarks.hpp"
+#include "facerig/spatial_grid.hpp"
+
+namespace facerig {
+
+std::vector<std::string> FaceRig::muscle_names() const {
+  std::vector<std::string> names;
+  for (const MuscleField& f : muscles.fields) names.push_back(f.name);
+  return names;
+}
+
+int FaceRig::muscle_index(const std::string& name) const {
+  for (size_t i = 0; i < muscles.fields.size(); ++i)
+    if (muscles.fields[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+Followers find_followers(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                         const std::vector<char>& still_part, double max_distance) {
+  Followers out;
+  if (!(max_distance > 0)) return out;
+  std::vector<int> skin_index;
+  std::vector<Vec3> skin_points;
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (skin[v] && topo.representative[v] == v) {
+      skin_index.push_back(v);
+      skin_points.emplace_back(mesh.vertices.row(v).transpose());
+    }
+  if (skin_points.empty()) return out;
+  const SpatialGrid grid(std::move(skin_points), max_distance);
+  // A part follows only when all of it is near the skin: the nearest skin
+  // vertex of each of its vertices, or none (-2) for the whole part.
+  std::vector<int> anchor(static_cast<size_t>(topo.vertex_count()), -1);
+  std::vector<char> near(static_cast<size_t>(topo.part_count), 1);
+  for (int v = 0; v < topo.vertex_count(); ++v) {
+    const int p = topo.part[v];
+    if (skin[v] || still_part[p] || !near[p]) continue;
+    const int k = grid.nearest(mesh.vertices.row(v).transpose(), max_distance);
+    if (k < 0) near[p] = 0;
+    else anchor[v] = skin_index[static_cast<size_t>(k)];
+  }
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (anchor[v] >= 0 && near[topo.part[v]]) {
+      out.vertices.push_back(v);
+      out.anchors.push_back(anchor[v]);
+    }
+  return out;
+}
+
+FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadFrame& frame, const RigOptions& o) {
+  FaceRig rig;
+  rig.vertex_count = static_cast<int>(mesh.vertices.rows());
+  const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
+  const std::vector<char> skin = largest_part_mask(mesh, topo);
+  const double edge = median_edge_length(mesh, topo, skin);
+  const ExactMirror mirror = exact_mirror(mesh, topo, skin, frame, edge);
+  const Landmarks used = mirror.found ? mirror_averaged(landmarks, mirror) : landmarks;
+  rig.frame = mirror.found ? mirrored_frame(frame, mirror) : frame;
+  if (mirror.found)
+    rig.notes.push_back("the skin is mirror-symmetric: landmark pairs averaged with their mirror images, the frame "
+                        "put on the mirror plane");
+  rig.muscles = build_muscle_rig(mesh, skin, used, rig.frame);
+  rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw);
+  rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids);
+  rig.landmarks = rig.muscles.muscles.placed;
+  for (const auto& [k, h] : {std::pair{Landmark::jaw_hinge_L, rig.jaw.hinge_L}, std::pair{Landmark::jaw_hinge_R, rig.jaw.hinge_R}})
+    if (!rig.landmarks[k].found) {
+      rig.landmarks[k].found = true;
+      rig.landmarks[k].position = h;
+      rig.landmarks[k].reason = "estimated";
+    }
+  // Eyeballs stay, and the jaw's rigid parts already move with it.
+  std::vector<char> still(static_cast<size_t>(topo.part_count), 0);
+  for (const Eyelid* lid : {&rig.eyelids.left, &rig.eyelids.right})
+    for (int p : lid->eyeball_parts) still[static_cast<size_t>(p)] = 1;
+  for (int v : rig.jaw.vertices)
+    if (!skin[v]) still[static_cast<size_t>(topo.part[v])] = 1;
+  rig.followers = find_followers(mesh, topo, skin, still, o.follow_edges * edge);
+  for (const auto* list : {&rig.muscles.muscles.estimated, &rig.jaw.estimated}) {
+    for (const std::string& e : *list) {
+      bool known = false;
+      for (const std::string& n : rig.notes) known |= n == e;
+      if (!known) rig.notes.push_back(e);
+    }
+  }
+  for (const auto& [lid, side] : {std::pair{&rig.eyelids.left, "left eye: "}, std::pair{&rig.eyelids.right, "right eye: "}})
+    if (!lid->note.empty()) rig.notes.push_back(side + lid->note);
+  return rig;
+}
+
+Points evaluate(const FaceRig& rig, const Points& rest, const Pose& pose) {
+  if (rest.rows() != rig.vertex_count)
+    throw InputError("evaluate: the rig was built for " + std::to_string(rig.vertex_count) + " vertices, not " +
+                     std::to_string(rest.rows()));
+  for (double b : {pose.jaw, pose.blink_L, pose.blink_R})
+    if (!std::isfinite(b)) throw InputError("evaluate: the jaw angle and blinks must be finite");
+  Points x = rest;
+  add_fields(x, rig.muscles.fields, pose.contractions);
+  blink(x, rig.eyelids.left, pose.blink_L);
+  blink(x, rig.eyelids.right, pose.blink_R);
+  turn_jaw(x, rig.jaw, pose.jaw);
+  for (size_t i = 0; i < rig.followers.vertices.size(); ++i) {
+    const int v = rig.followers.vertices[i], a = rig.followers.anchors[i];
+    x.row(v) = rest.row(v) + (x.row(a) - rest.row(a));
+  }
+  return x;
+}
+
+}  // namespace facerig

@@ -1,0 +1,97 @@
+#include "facerig/mirror_landmarks.hpp"
+
+#include <algorithm>
+
+#include "facerig/spatial_grid.hpp"
+
+namespace facerig {
+namespace {
+
+Vec3 reflect(const Vec3& p, const ExactMirror& m) { return p - 2 * (p - m.point).dot(m.normal) * m.normal; }
+
+constexpr int kSamples = 1000;
+
+}  // namespace
+
+ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const HeadFrame& f,
+                         double edge, double tolerance) {
+  ExactMirror m;
+  m.point = f.nose;
+  m.normal = f.left;
+  std::vector<Vec3> points;
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (skin[v] && topo.representative[v] == v) points.emplace_back(mesh.vertices.row(v).transpose());
+  if (points.size() < 8 || !(edge > 0)) return m;
+  const SpatialGrid grid(points, 2 * edge);
+  const size_t step = std::max<size_t>(1, points.size() / kSamples);
+  std::vector<double> misfit;
+  // A few rounds of "mirror, pair with the nearest, refit the plane": the
+  // frame's plane is within a fraction of an edge of the true one.
+  for (int round = 0; round < 4; ++round) {
+    Vec3 normal = Vec3::Zero(), middle = Vec3::Zero();
+    int pairs = 0;
+    misfit.clear();
+    for (size_t i = 0; i < points.size(); i += step) {
+      const int k = grid.nearest(reflect(points[i], m), 2 * edge);
+      if (k < 0) {
+        misfit.push_back(2.0);
+        continue;
+      }
+      const Vec3& q = grid.point(k);
+      misfit.push_back((reflect(points[i], m) - q).norm() / edge);
+      const Vec3 across = points[i] - q;
+      if (across.norm() > edge) normal += across.dot(m.normal) > 0 ? across : Vec3(-across);
+      middle += 0.5 * (points[i] + q);
+      ++pairs;
+    }
+    if (pairs == 0 || normal.norm() == 0) return m;
+    m.normal = normal.normalized();
+    m.point = middle / pairs;
+    // A scan or an asymmetric model is off by about an edge: no need to refine further.
+    std::vector<double> sorted = misfit;
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+    if (sorted[sorted.size() / 2] > 10 * tolerance) break;
+  }
+  std::nth_element(misfit.begin(), misfit.begin() + static_cast<long>(misfit.size() / 2), misfit.end());
+  m.misfit = misfit[misfit.size() / 2];
+  m.found = m.misfit < tolerance;
+  if (m.normal.dot(f.left) < 0) m.normal = -m.normal;
+  return m;
+}
+
+Landmarks mirror_averaged(const Landmarks& l, const ExactMirror& m) {
+  Landmarks out = l;
+  const std::pair<Landmark, Landmark> pairs[] = {
+      {Landmark::mouth_corner_L, Landmark::mouth_corner_R}, {Landmark::eye_outer_L, Landmark::eye_outer_R},
+      {Landmark::eye_inner_L, Landmark::eye_inner_R},       {Landmark::nose_wing_L, Landmark::nose_wing_R},
+      {Landmark::ear_root_L, Landmark::ear_root_R},         {Landmark::jaw_hinge_L, Landmark::jaw_hinge_R},
+      {Landmark::brow_inner_L, Landmark::brow_inner_R},     {Landmark::brow_outer_L, Landmark::brow_outer_R},
+      {Landmark::lip_corner_L, Landmark::lip_corner_R}};
+  for (const auto& [a, b] : pairs) {
+    const LandmarkPoint &pa = l[a], &pb = l[b];
+    if (!pa.found && !pb.found) continue;
+    const Vec3 left = pa.found && pb.found ? Vec3(0.5 * (pa.position + reflect(pb.position, m)))
+                      : pa.found           ? pa.position
+                                           : reflect(pb.position, m);
+    for (const auto& [k, p] : {std::pair{a, left}, std::pair{b, reflect(left, m)}}) {
+      LandmarkPoint& o = out[k];
+      if (!o.found) o.reason = "mirrored from the other side";
+      o.found = true;
+      o.position = p;
+    }
+  }
+  for (Landmark k : {Landmark::nose_tip, Landmark::lip_upper_center, Landmark::lip_lower_center})
+    if (out[k].found) out[k].position -= (out[k].position - m.point).dot(m.normal) * m.normal;
+  return out;
+}
+
+HeadFrame mirrored_frame(const HeadFrame& f, const ExactMirror& m) {
+  HeadFrame out = f;
+  out.left = m.normal;
+  out.up = (f.up - f.up.dot(m.normal) * m.normal).normalized();
+  out.front = out.left.cross(out.up);  // left = up x front
+  out.nose = f.nose - (f.nose - m.point).dot(m.normal) * m.normal;
+  return out;
+}
+
+}  // namespace facerig

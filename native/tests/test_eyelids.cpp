@@ -1,0 +1,120 @@
+// Eyelids on a made-up eye: a lid shell with an almond opening round an
+// eyeball (a separate part), as film heads and the sample head have it.
+#include <gtest/gtest.h>
+
+#include "facerig/eyelids.hpp"
+#include "facerig/sphere_fit.hpp"
+#include "test_meshes.hpp"
+
+namespace facerig::testing {
+namespace {
+
+struct Eye {
+  Mesh mesh;
+  Topology topo;
+  std::vector<char> skin;
+  Landmarks l;
+  HeadFrame f;  // left +X, up +Y, front +Z
+  int eyeball_first = 0;
+};
+
+// Lid skin: a sphere of radius 1.25 about the eye's centre with the triangles
+// in an almond in front cut out (|x| < 0.8, |y| < 0.35 (1 - (x/0.8)^2) on the
+// unit sphere of directions) unless `closed`; eyeball: radius 1, same centre.
+Eye eye(bool closed = false) {
+  Eye e;
+  const Mesh shell = icosphere(1.25, 4);
+  std::vector<Vec3> v;
+  std::vector<Eigen::Vector3i> t;
+  for (Eigen::Index i = 0; i < shell.vertices.rows(); ++i) v.push_back(shell.vertices.row(i).transpose());
+  for (Eigen::Index i = 0; i < shell.triangles.rows(); ++i) {
+    const Eigen::Vector3i c = shell.triangles.row(i).transpose();
+    const Vec3 d = ((v[c[0]] + v[c[1]] + v[c[2]]) / 3).normalized();
+    const double x = d.x() / 0.8;
+    if (!closed && d.z() > 0 && std::abs(x) < 1 && std::abs(d.y()) < 0.35 * (1 - x * x)) continue;
+    t.push_back(c);
+  }
+  const Mesh lids = make_mesh(v, t);
+  const Mesh ball = icosphere(1.0, 3);
+  e.eyeball_first = static_cast<int>(lids.vertices.rows());
+  e.mesh = combine(lids, ball);
+  e.topo = build_topology(e.mesh, 1e-9);
+  e.skin = largest_part_mask(e.mesh, e.topo);
+  e.f.width = 6;
+  e.f.nose = Vec3(0, -0.5, 2.5);
+  // Both eyes' corners at this one eye (the lids are built per eye).
+  const Vec3 inner(-0.95, 0, 0.8), outer(0.95, 0, 0.8);
+  for (auto [k, p] : {std::pair{Landmark::eye_inner_L, inner}, std::pair{Landmark::eye_outer_L, outer},
+                      std::pair{Landmark::eye_inner_R, outer}, std::pair{Landmark::eye_outer_R, inner}}) {
+    e.l[k].found = true;
+    e.l[k].position = p;
+  }
+  return e;
+}
+
+TEST(SphereFit, ExactOnASphereAndRefusesTooFewPoints) {
+  const Mesh s = icosphere(2.5, 2, Vec3(1, -2, 3));
+  const Sphere fit = fit_sphere(s.vertices);
+  EXPECT_TRUE(fit.centre.isApprox(Vec3(1, -2, 3), 1e-9));
+  EXPECT_NEAR(fit.radius, 2.5, 1e-9);
+  EXPECT_LT(fit.rms_error, 1e-9);
+  EXPECT_EQ(fit_sphere(s.vertices.topRows(3)).radius, 0.0);
+}
+
+TEST(Eyelids, PivotIsTheEyeballAndTheRimsBoundTheOpening) {
+  const Eye e = eye();
+  const EyelidRig rig = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f);
+  const Eyelid& lid = rig.left;
+  EXPECT_EQ(lid.centre_from, "eyeball part");
+  EXPECT_LT(lid.centre.norm(), 1e-6);
+  EXPECT_NEAR(lid.radius, 1.0, 1e-3);
+  ASSERT_EQ(lid.eyeball_parts.size(), 1u);
+  EXPECT_EQ(lid.eyeball_parts[0], e.topo.part[e.eyeball_first]);
+  ASSERT_GE(lid.upper_rim.size(), 4u);
+  ASSERT_GE(lid.lower_rim.size(), 4u);
+  for (int v : lid.upper_rim) EXPECT_GT(e.mesh.vertices(v, 1), -0.05);
+  for (int v : lid.lower_rim) EXPECT_LT(e.mesh.vertices(v, 1), 0.05);
+  EXPECT_TRUE(lid.note.empty());
+  for (int v : lid.vertices) EXPECT_TRUE(e.skin[v]);  // the eyeball never moves
+}
+
+TEST(Eyelids, AFullBlinkClosesTheEyeWithoutEnteringTheEyeball) {
+  const Eye e = eye();
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  const double open = eyelid_gap(e.mesh.vertices, lid);
+  EXPECT_GT(open, 0.4);
+  Points half = e.mesh.vertices, closed = e.mesh.vertices;
+  blink(half, lid, 0.5);
+  blink(closed, lid, 1.0);
+  const double mid = eyelid_gap(half, lid), shut = eyelid_gap(closed, lid);
+  EXPECT_LT(mid, 0.8 * open);
+  EXPECT_GT(mid, shut);
+  EXPECT_LT(shut, 0.02);  // 1 % of an inter-ocular distance of about 2 eye widths
+  for (int v : lid.vertices) EXPECT_GE(closed.row(v).norm(), 1.0) << v;
+  // The upper lid comes down most: the rims meet nearer the lower rim.
+  double upper = 0, lower = 0;
+  for (int v : lid.upper_rim) upper += e.mesh.vertices(v, 1) - closed(v, 1);
+  for (int v : lid.lower_rim) lower += closed(v, 1) - e.mesh.vertices(v, 1);
+  EXPECT_GT(upper / lid.upper_rim.size(), 2 * lower / lid.lower_rim.size());
+  // Blink 0 leaves everything as it was.
+  Points none = e.mesh.vertices;
+  blink(none, lid, 0.0);
+  EXPECT_EQ(none, e.mesh.vertices);
+}
+
+TEST(Eyelids, AnEyeModelledClosedHasNothingToClose) {
+  const Eye e = eye(true);
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  EXPECT_TRUE(lid.vertices.empty());
+  EXPECT_NE(lid.note.find("modelled closed"), std::string::npos);
+  EXPECT_EQ(eyelid_gap(e.mesh.vertices, lid), 0.0);
+}
+
+TEST(Eyelids, NeedTheEyeCorners) {
+  Eye e = eye();
+  e.l[Landmark::eye_outer_R].found = false;
+  EXPECT_THROW(build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f), InputError);
+}
+
+}  // namespace
+}  // namespace facerig::testing

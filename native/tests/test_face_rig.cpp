@@ -1,0 +1,197 @@
+// The whole rig: evaluate, presets, the rig file, posed OBJ files, and the
+// mirror rule for exactly symmetric heads. A ball stands in for a head.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "facerig/face_rig.hpp"
+#include "facerig/mirror_landmarks.hpp"
+#include "facerig/obj_reader.hpp"
+#include "facerig/obj_writer.hpp"
+#include "facerig/presets.hpp"
+#include "facerig/rig_json.hpp"
+#include "test_files.hpp"
+#include "test_meshes.hpp"
+
+namespace facerig::testing {
+namespace {
+
+// Radius 8 ball, left +X, up +Y, front +Z, landmarks on its front (mirrored
+// pairs), a small "lash" part lying on the skin over the left eye.
+struct Ball {
+  Mesh mesh;
+  Landmarks l;
+  HeadFrame f;
+  int lash_first = 0;
+};
+
+Vec3 on_ball(double x, double y) { return {x, y, std::sqrt(64 - x * x - y * y)}; }
+
+Ball ball(double lean = 0.0) {
+  Ball b;
+  const Mesh head = icosphere(8.0, 4);
+  const Mesh lash = icosphere(0.15, 1, on_ball(2.5, 2.2) * (8.1 / 8.0));
+  b.lash_first = static_cast<int>(head.vertices.rows());
+  b.mesh = combine(head, lash);
+  b.f.width = 16;
+  b.f.nose = Vec3(0, 0, 8);
+  auto set = [&](Landmark k, const Vec3& p) {
+    b.l[k].found = true;
+    b.l[k].position = p;
+  };
+  const std::pair<Landmark, Vec3> left[] = {
+      {Landmark::mouth_corner_L, on_ball(2.4, -3.4)}, {Landmark::eye_outer_L, on_ball(4.0, 2.0)},
+      {Landmark::eye_inner_L, on_ball(1.4, 2.0)},     {Landmark::nose_wing_L, on_ball(1.4, -0.8)},
+      {Landmark::ear_root_L, {7.8, 0.3, -1.5}},       {Landmark::jaw_hinge_L, {7.2, -1.5, -1.5}},
+      {Landmark::brow_inner_L, on_ball(1.3, 3.2)},    {Landmark::brow_outer_L, on_ball(4.4, 3.3)}};
+  for (const auto& [k, p] : left) {
+    set(k, p + Vec3(lean, 0, 0));
+    set(static_cast<Landmark>(static_cast<int>(k) + 1), Vec3(-p.x(), p.y(), p.z()));
+  }
+  set(Landmark::nose_tip, Vec3(0, 0, 8));
+  set(Landmark::lip_upper_center, on_ball(0, -3.0));
+  set(Landmark::lip_lower_center, on_ball(0, -3.9));
+  return b;
+}
+
+TEST(FaceRig, EvaluateIsSparseAdditiveAndDeterministic) {
+  const Ball b = ball();
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
+  EXPECT_EQ(rig.muscle_names().size(), 34u);
+  EXPECT_EQ(rig.muscle_index("no_such_muscle"), -1);
+  // Neutral is the rest pose, exactly.
+  EXPECT_EQ(evaluate(rig, b.mesh.vertices, {}), b.mesh.vertices);
+  // One muscle: rest + its field, and nothing else moves.
+  Pose p;
+  p.contractions.assign(rig.muscles.fields.size(), 0.0);
+  const int k = rig.muscle_index("zygomatic_major_L");
+  p.contractions[static_cast<size_t>(k)] = 0.5;
+  const Points x = evaluate(rig, b.mesh.vertices, p);
+  Points expected = b.mesh.vertices;
+  const MuscleField& f = rig.muscles.fields[static_cast<size_t>(k)];
+  for (size_t i = 0; i < f.vertices.size(); ++i) expected.row(f.vertices[i]) += 0.5 * f.displacement[i].transpose();
+  // (the lash follows its skin; it is not in the field)
+  for (size_t i = 0; i < rig.followers.vertices.size(); ++i)
+    expected.row(rig.followers.vertices[i]) += expected.row(rig.followers.anchors[i]) - b.mesh.vertices.row(rig.followers.anchors[i]);
+  EXPECT_TRUE(x.isApprox(expected, 1e-12));
+  EXPECT_EQ(evaluate(rig, b.mesh.vertices, p), x);
+  // The jaw through evaluate is the jaw's own turn.
+  Pose open;
+  open.jaw = 0.2;
+  EXPECT_TRUE(evaluate(rig, b.mesh.vertices, open).isApprox(pose_jaw(b.mesh.vertices, rig.jaw, 0.2), 1e-12));
+  // The wrong mesh is refused.
+  EXPECT_THROW(evaluate(rig, b.mesh.vertices.topRows(10), p), InputError);
+}
+
+TEST(FaceRig, SeparatePartsOnTheSkinFollowIt) {
+  const Ball b = ball();
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
+  ASSERT_FALSE(rig.followers.vertices.empty());
+  for (int v : rig.followers.vertices) EXPECT_GE(v, b.lash_first);
+  Pose p;
+  add_control(p, rig, "frontalis_outer_L", 1.0);
+  const Points x = evaluate(rig, b.mesh.vertices, p);
+  const int lash = rig.followers.vertices.front(), anchor = rig.followers.anchors.front();
+  EXPECT_TRUE((x.row(lash) - b.mesh.vertices.row(lash)).isApprox(x.row(anchor) - b.mesh.vertices.row(anchor)));
+}
+
+TEST(Presets, ParseAndControlsByName) {
+  const Ball b = ball();
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
+  const auto presets = parse_presets(R"({"presets": {"grin": {"about": "both corners", "zygomatic_major": 0.5,
+      "jaw": 10, "blink_L": 1}, "empty": {}}})");
+  ASSERT_EQ(presets.size(), 2u);
+  EXPECT_EQ(presets[0].about, "both corners");
+  ASSERT_NE(find_preset(presets, "grin"), nullptr);
+  EXPECT_EQ(find_preset(presets, "frown"), nullptr);
+  const Pose p = preset_pose(rig, presets[0], 2.0);
+  EXPECT_DOUBLE_EQ(p.contractions[static_cast<size_t>(rig.muscle_index("zygomatic_major_L"))], 1.0);
+  EXPECT_DOUBLE_EQ(p.contractions[static_cast<size_t>(rig.muscle_index("zygomatic_major_R"))], 1.0);
+  EXPECT_NEAR(p.jaw, 20 * M_PI / 180, 1e-12);
+  EXPECT_DOUBLE_EQ(p.blink_L, 2.0);
+  EXPECT_DOUBLE_EQ(p.blink_R, 0.0);
+  Pose q;
+  EXPECT_THROW(add_control(q, rig, "zygomatic", 1.0), InputError);
+  EXPECT_THROW(parse_presets("not json"), InputError);
+  EXPECT_THROW(parse_presets(R"({"smile": {}})"), InputError);
+  EXPECT_THROW(parse_presets(R"({"presets": {"smile": {"risorius": "lots"}}})"), InputError);
+}
+
+TEST(Presets, TheShippedTablesUseOnlyControlsTheRigHas) {
+  const Ball b = ball();
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
+  for (const char* file : {"presets.json", "arkit.json"}) {
+    const auto presets = load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/" + file);
+    EXPECT_GT(presets.size(), 20u) << file;
+    for (const Preset& p : presets) EXPECT_NO_THROW(preset_pose(rig, p)) << file << ": " << p.name;
+  }
+  const auto presets = load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/presets.json");
+  for (const char* name : {"neutral", "smile", "surprise", "anger", "fear", "sadness", "disgust", "confusion", "blink",
+                           "blink_L", "blink_R", "mouth_open", "viseme_A", "viseme_E", "viseme_I", "viseme_O",
+                           "viseme_U", "viseme_MBP", "viseme_FV", "viseme_L", "viseme_TH", "viseme_rest"})
+    EXPECT_NE(find_preset(presets, name), nullptr) << name;
+  EXPECT_EQ(load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/arkit.json").size(), 52u);
+}
+
+TEST(RigJson, RoundTripPosesTheSame) {
+  const Ball b = ball();
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
+  const FaceRig back = rig_from_json(rig_to_json(rig), b.mesh);
+  EXPECT_EQ(back.muscle_names(), rig.muscle_names());
+  Pose p;
+  add_control(p, rig, "zygomatic_major", 0.7);
+  add_control(p, rig, "orbicularis_oris", 0.4);
+  add_control(p, rig, "jaw", 12);
+  add_control(p, rig, "blink", 1);
+  EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
+  EXPECT_THROW(rig_from_json(rig_to_json(rig), icosphere(1.0, 1)), InputError);
+  EXPECT_THROW(rig_from_json("{}", b.mesh), InputError);
+  EXPECT_THROW(rig_from_json("{", b.mesh), InputError);
+}
+
+TEST(ObjWriter, ReplacesPositionsKeepsTheRest) {
+  TempDir dir;
+  const std::string in = (dir.path() / "in.obj").string(), out = (dir.path() / "sub" / "out.obj").string();
+  std::filesystem::create_directories(dir.path() / "sub");
+  std::ofstream(dir.path() / "in.mtl") << "newmtl m\nmap_Kd -bm 1 skin.png\n";
+  std::ofstream(in) << "mtllib in.mtl\nv 0 0 0\nv 1 0 0 0.5 0.5 0.5\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl m\n"
+                       "f 1/1 2/2 3/3\n";
+  Points moved(3, 3);
+  moved << 0, 0, 1, 1, 0, 1, 0, 1, 1;
+  write_obj_with_positions(in, moved, out);
+  std::ifstream f(out);
+  std::stringstream text;
+  text << f.rdbuf();
+  EXPECT_NE(text.str().find("mtllib out.mtl"), std::string::npos);
+  std::ifstream mtl(dir.path() / "sub" / "out.mtl");
+  std::stringstream materials;
+  materials << mtl.rdbuf();
+  EXPECT_NE(materials.str().find("map_Kd -bm 1 ../skin.png"), std::string::npos);
+  EXPECT_NE(text.str().find("v 1 0 1 0.5 0.5 0.5"), std::string::npos);
+  EXPECT_NE(text.str().find("f 1/1 2/2 3/3"), std::string::npos);
+  EXPECT_TRUE(read_obj(out).vertices.isApprox(moved));
+  EXPECT_THROW(write_obj_with_positions(in, moved.topRows(2), out), InputError);
+}
+
+TEST(MirrorLandmarks, ASymmetricMeshGetsMirroredLandmarks) {
+  const Ball b = ball(0.3);  // the left landmarks sit 0.3 too far out
+  const Topology topo = build_topology(b.mesh, 1e-9);
+  const std::vector<char> skin = largest_part_mask(b.mesh, topo);
+  const double edge = median_edge_length(b.mesh, topo, skin);
+  const ExactMirror m = exact_mirror(b.mesh, topo, skin, b.f, edge);
+  ASSERT_TRUE(m.found);
+  EXPECT_NEAR(std::abs(m.normal.x()), 1.0, 1e-6);
+  const Landmarks l = mirror_averaged(b.l, m);
+  const Vec3 a = l[Landmark::mouth_corner_L].position, c = l[Landmark::mouth_corner_R].position;
+  EXPECT_NEAR(a.x(), -c.x(), 1e-6);
+  EXPECT_NEAR(a.x(), b.l[Landmark::mouth_corner_L].position.x() - 0.15, 1e-6);
+  // An uneven mesh is left alone.
+  Mesh lumpy = b.mesh;
+  for (Eigen::Index v = 0; v < lumpy.vertices.rows(); ++v)
+    if (lumpy.vertices(v, 0) > 0) lumpy.vertices.row(v) *= 1.0 + 0.02 * std::sin(7 * lumpy.vertices(v, 1));
+  EXPECT_FALSE(exact_mirror(lumpy, topo, skin, b.f, edge).found);
+}
+
+}  // namespace
+}  // namespace facerig::testing

@@ -1,0 +1,337 @@
+"""The muscle rig's checks (issue 4): does each expression do what it says?
+
+Usage:
+  /usr/bin/python3 scripts/rig_checks.py HEAD.obj [HEAD.obj ...] [--presets P.json] [--json OUT.json]
+  /usr/bin/python3 scripts/rig_checks.py --ict-seeds 7000-7004 [--shared ../shared]
+
+For every head: detect the landmarks (colour from the OBJ's texture), build
+the rig, pose each preset at full strength and measure, in % of the
+inter-ocular distance (IOD, outer eye corners):
+  smile        both mouth corners move up and outwards, each by >= 3 % IOD
+  mouth_open   the chin goes down by what the jaw's turn says (the lower lip
+               centre follows the rigid turn about the hinge axis within 10 %)
+  surprise     every brow landmark rises (>= 1 % IOD)
+  anger        both inner brows go down and towards the midline
+  disgust      the upper lip centre and both nose wings rise
+  blink        each eye with an opening closes: largest gap between the lids'
+               rims <= 1 % IOD, and no lid vertex ends inside the eyeball
+  still        back of the head, ears and neck move < 0.1 % IOD in every preset
+  no_flip      no skin triangle turns over in any preset
+  symmetry     (only with --symmetric, for a mirror-symmetric head such as
+               ICT's neutral) symmetric presets move mirror vertices alike
+               (<= 1 % IOD)
+Prints one line per head and check; exits 1 when any check fails (2 on bad
+arguments). The same functions back blender_tests/test_rig_checks.py.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+PRESETS = os.path.join(REPO, "native", "data", "presets.json")
+SYMMETRIC_PRESETS = ("smile", "surprise", "anger", "fear", "sadness", "disgust", "blink", "mouth_open")
+
+
+def native():
+    """The built module ($FACERIG_BUILD_DIR or build, /python), imported on first use."""
+    module_dir = os.path.join(os.environ.get("FACERIG_BUILD_DIR", os.path.join(REPO, "build")), "python")
+    if module_dir not in sys.path:
+        sys.path.insert(0, module_dir)
+    import facerig_native
+    return facerig_native
+
+
+class Head:
+    """A head with its landmarks and rig: everything the checks look at."""
+
+    def __init__(self, path, presets_path=PRESETS):
+        fn = native()
+        m = fn.read_obj(path, load_images=True)
+        self.name = os.path.basename(path)
+        self.rest = m["vertices"]
+        self.triangles = m["triangles"]
+        self.detection = fn.detect_landmarks(self.rest, self.triangles, uvs=m.get("corner_uvs"),
+                                             triangle_materials=m["triangle_material"], images=m.get("images"))
+        self.rig = fn.build_rig(self.rest, self.triangles, self.detection)
+        self.part = fn.surface_fields(self.rest, self.triangles)["part"]
+        self.skin = self.part == np.bincount(self.part).argmax()
+        with open(presets_path) as f:
+            self.presets = {p["name"]: p["controls"] for p in fn.parse_presets(f.read())}
+        frame = self.detection["frame"]
+        self.left, self.up, self.front = (np.asarray(frame[k], float) for k in ("left", "up", "front"))
+        self.nose = np.asarray(frame["nose_tip"], float)
+        self.width = float(frame["width"])
+        self.iod = float(np.linalg.norm(self.point("eye_outer_L") - self.point("eye_outer_R")))
+        self._posed = {}
+
+    def mark(self, name):
+        """The landmark as the rig has it ({'xyz', 'vertex'}: the detected
+        vertex, or the skin vertex nearest the rig's estimate where it
+        estimated or mirror-averaged it), else None."""
+        found = self.detection["landmarks"].get(name)
+        placed = self.rig.landmarks.get(name)
+        if placed is None or (found is not None and placed["how"] == "detected"):
+            return found
+        skin = np.nonzero(self.skin)[0]
+        v = int(skin[np.argmin(np.linalg.norm(self.rest[skin] - placed["xyz"], axis=1))])
+        return {"xyz": self.rest[v], "vertex": v}
+
+    def point(self, name):
+        return np.asarray(self.mark(name)["xyz"], float)
+
+    def pose(self, preset):
+        if preset not in self._posed:
+            self._posed[preset] = self.rig.evaluate(self.rest, controls=self.presets[preset])
+        return self._posed[preset]
+
+    def moved(self, preset, name):
+        """How the landmark's vertex moves in the preset, in the head frame
+        (left, up, front), as % IOD; None when the landmark is missing."""
+        mark = self.mark(name)
+        if mark is None:
+            return None
+        v = mark["vertex"]
+        d = self.pose(preset)[v] - self.rest[v]
+        return 100.0 * np.array([d @ self.left, d @ self.up, d @ self.front]) / self.iod
+
+    def local(self, points):
+        q = points - self.nose
+        return np.stack([q @ self.left, q @ self.up, q @ self.front], axis=-1)
+
+
+class Result:
+    def __init__(self, check, passed, value, detail):
+        self.check, self.passed, self.value, self.detail = check, bool(passed), value, detail
+
+
+def check_smile(h):
+    moves = {s: h.moved("smile", "mouth_corner_" + s) for s in "LR"}
+    # outwards: towards the subject's left for _L, right for _R
+    worst = min(min(m[1], m[0] * (1 if s == "L" else -1)) for s, m in moves.items())
+    return Result("smile", worst >= 3.0, worst,
+                  "corner up/out (%% IOD) L %.1f/%.1f R %.1f/%.1f" % (
+                      moves["L"][1], moves["L"][0], moves["R"][1], -moves["R"][0]))
+
+
+def chin_vertex(h):
+    """The front of the chin: the foremost midline skin vertex 0.10-0.14 W
+    below the lower lip (where the jaw's weight is 1 on any face)."""
+    q = h.local(h.rest)
+    lip = h.local(h.point("lip_lower_center"))[1]
+    band = h.skin & (np.abs(q[:, 0]) < 0.03 * h.width) & (q[:, 1] < lip - 0.10 * h.width) & \
+        (q[:, 1] > lip - 0.14 * h.width)
+    idx = np.nonzero(band)[0]
+    return int(idx[np.argmax(q[idx, 2])]) if len(idx) else h.mark("lip_lower_center")["vertex"]
+
+
+def check_mouth_open(h):
+    jaw = h.rig.jaw
+    v = chin_vertex(h)
+    name = "chin"
+    angle = np.radians(h.presets["mouth_open"].get("jaw", 0.0))
+    axis = np.asarray(jaw["axis"], float)
+    p = h.rest[v] - np.asarray(jaw["hinge_R"], float)
+    # the rigid turn the jaw's angle asks for (Rodrigues)
+    rigid = (p * np.cos(angle) + np.cross(axis, p) * np.sin(angle) + axis * (axis @ p) * (1 - np.cos(angle))) - p
+    got = h.pose("mouth_open")[v] - h.rest[v]
+    down = 100.0 * -(got @ h.up) / h.iod
+    error = np.linalg.norm(got - rigid) / max(np.linalg.norm(rigid), 1e-12)
+    return Result("mouth_open", down > 0 and error <= 0.10, down,
+                  "%s down %.1f %% IOD, off the rigid turn by %.0f %%" % (name, down, 100 * error))
+
+
+def check_surprise(h):
+    rises = {n: h.moved("surprise", n) for n in ("brow_inner_L", "brow_inner_R", "brow_outer_L", "brow_outer_R")}
+    found = {n: m[1] for n, m in rises.items() if m is not None}
+    if not found:
+        return Result("surprise", False, None, "no brow landmarks")
+    worst = min(found.values())
+    return Result("surprise", worst >= 1.0, worst, "brows up " + " ".join("%s %.1f" % (n[5:], u) for n, u in found.items()))
+
+
+def check_anger(h):
+    out = []
+    for s in "LR":
+        m = h.moved("anger", "brow_inner_" + s)
+        if m is None:
+            return Result("anger", False, None, "no inner brow landmarks")
+        inward = -m[0] if s == "L" else m[0]
+        out.append((s, -m[1], inward))
+    worst = min(min(down, inward) for _, down, inward in out)
+    return Result("anger", worst > 0.3, worst,
+                  "inner brows down/in " + " ".join("%s %.1f/%.1f" % o for o in out))
+
+
+def check_disgust(h):
+    names = ("lip_upper_center", "nose_wing_L", "nose_wing_R")
+    ups = {n: h.moved("disgust", n) for n in names}
+    if any(u is None for u in ups.values()):
+        return Result("disgust", False, None, "missing " + ", ".join(n for n, u in ups.items() if u is None))
+    worst = min(u[1] for u in ups.values())
+    return Result("disgust", worst > 0.5, worst, "up " + " ".join("%s %.1f" % (n, u[1]) for n, u in ups.items()))
+
+
+def check_blink(h):
+    closed = h.pose("blink")
+    gaps, inside, notes = [], 0, []
+    for side in "LR":
+        lid = h.rig.eyelid(side)
+        if len(lid["vertices"]) == 0:
+            notes.append("%s: %s" % (side, lid["note"]))
+            continue
+        gaps.append(100.0 * h.rig.eyelid_gap(closed, side) / h.iod)
+        centre, radius = np.asarray(lid["centre"], float), lid["radius"]
+        v = lid["vertices"]
+        # lid skin that started outside the eyeball must stay outside
+        was_out = np.linalg.norm(h.rest[v] - centre, axis=1) > radius
+        inside += int(np.sum(np.linalg.norm(closed[v][was_out] - centre, axis=1) < radius))
+    if not gaps:
+        return Result("blink", True, None, "; ".join(notes) or "no eyes")
+    worst = max(gaps)
+    return Result("blink", worst <= 1.0 and inside == 0, worst,
+                  "gap %s %% IOD, %d lid vertices inside the eyeball%s" % (
+                      "/".join("%.2f" % g for g in gaps), inside, ("; " + "; ".join(notes)) if notes else ""))
+
+
+def far_vertices(h):
+    """Back of the head, the ears and the neck: well behind the ear roots
+    (or, without ears, the face's sides), out past the ear roots, or well below
+    the chin (the jaw's lower border lies about 0.3 W below the mouth)."""
+    q = h.local(h.rest)
+    ears = [h.local(h.point(n)) for n in ("ear_root_L", "ear_root_R") if h.mark(n)]
+    back = min(e[2] for e in ears) - 0.05 * h.width if ears else -0.55 * h.width
+    side = min(abs(e[0]) for e in ears) if ears else 0.5 * h.width
+    chin = h.local(h.point("mouth_corner_L"))[1] - 0.45 * h.width
+    return h.skin & ((q[:, 2] < back) | (np.abs(q[:, 0]) > side) | (q[:, 1] < chin))
+
+
+def check_still(h):
+    far = far_vertices(h)
+    if not far.any():
+        return Result("still", True, 0.0, "no vertices far from the face")
+    worst, which = 0.0, ""
+    for name in h.presets:
+        m = 100.0 * np.linalg.norm(h.pose(name)[far] - h.rest[far], axis=1).max() / h.iod
+        if m > worst:
+            worst, which = m, name
+    return Result("still", worst < 0.1, worst, "%d far vertices, most moved %.3f %% IOD (%s)" % (
+        int(far.sum()), worst, which or "-"))
+
+
+def normals(points, triangles):
+    return np.cross(points[triangles[:, 1]] - points[triangles[:, 0]], points[triangles[:, 2]] - points[triangles[:, 0]])
+
+
+def check_no_flip(h):
+    tris = h.triangles[h.skin[h.triangles].all(axis=1)]
+    n0 = normals(h.rest, tris)
+    ok = np.linalg.norm(n0, axis=1) > 1e-12 * h.iod ** 2
+    flips = {}
+    for name in h.presets:
+        n1 = normals(h.pose(name), tris)
+        count = int(np.sum(np.einsum("ij,ij->i", n0[ok], n1[ok]) <= 0))
+        if count:
+            flips[name] = count
+    return Result("no_flip", not flips, sum(flips.values()),
+                  "flipped: " + ", ".join("%s %d" % kv for kv in flips.items()) if flips else "none")
+
+
+def mirror_partners(h, vertices):
+    """For each given vertex, the skin vertex nearest its mirror image (in
+    chunks: a dense distance matrix of the whole head would not fit)."""
+    skin_idx = np.nonzero(h.skin)[0]
+    pts = h.rest[skin_idx]
+    plane = h.nose @ h.left
+    out = np.empty(len(vertices), int)
+    for start in range(0, len(vertices), 512):
+        chunk = h.rest[vertices[start:start + 512]]
+        mirrored = chunk - 2.0 * ((chunk @ h.left) - plane)[:, None] * h.left
+        d = ((mirrored[:, None, :] - pts[None, :, :]) ** 2).sum(-1)
+        out[start:start + 512] = skin_idx[d.argmin(axis=1)]
+    return out
+
+
+def check_symmetry(h):
+    worst, which = 0.0, ""
+    mirror = np.eye(3) - 2.0 * np.outer(h.left, h.left)
+    for name in SYMMETRIC_PRESETS:
+        d = h.pose(name) - h.rest
+        moved = np.nonzero(h.skin & (np.linalg.norm(d, axis=1) > 1e-4 * h.iod))[0]
+        if not len(moved):
+            continue
+        partner = mirror_partners(h, moved)
+        err = 100.0 * np.linalg.norm(d[moved] - d[partner] @ mirror.T, axis=1).max() / h.iod
+        if err > worst:
+            worst, which = err, name
+    return Result("symmetry", worst <= 1.0, worst, "largest mirror difference %.2f %% IOD (%s)" % (worst, which or "-"))
+
+
+CHECKS = (check_smile, check_mouth_open, check_surprise, check_anger, check_disgust, check_blink, check_still,
+          check_no_flip)
+
+
+def run_checks(head, symmetric=False):
+    """Every check on one head: a list of Result."""
+    return [c(head) for c in CHECKS + ((check_symmetry,) if symmetric else ())]
+
+
+def ict_heads(shared, seeds, out_dir):
+    """Random ICT identities with painted textures (ict_sample.py), cached in out_dir."""
+    paths = []
+    for seed in seeds:
+        path = os.path.join(out_dir, "ict_%d_0.obj" % seed)
+        if not os.path.isfile(path):
+            subprocess.run([sys.executable, os.path.join(shared, "tools", "ict_sample.py"), out_dir, "--seed",
+                            str(seed), "--count", "1", "--texture"], check=True, stdout=subprocess.DEVNULL)
+        paths.append(path)
+    return paths
+
+
+def seed_range(text):
+    a, _, b = text.partition("-")
+    return list(range(int(a), int(b or a) + 1))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("heads", nargs="*", help="OBJ files")
+    ap.add_argument("--ict-seeds", type=seed_range, default=[], help="e.g. 7000-7004: random ICT identities")
+    ap.add_argument("--shared", default=os.path.normpath(os.path.join(REPO, "..", "shared")))
+    ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "facerig_rig_checks"))
+    ap.add_argument("--presets", default=PRESETS)
+    ap.add_argument("--symmetric", action="store_true", help="also check mirror symmetry (symmetric heads only)")
+    ap.add_argument("--json", help="write the results here")
+    args = ap.parse_args(argv)
+    paths = list(args.heads)
+    if args.ict_seeds:
+        if not os.path.isdir(args.shared):
+            print("rig_checks: %s not found (needed for --ict-seeds)" % args.shared, file=sys.stderr)
+            return 2
+        os.makedirs(args.work, exist_ok=True)
+        paths += ict_heads(args.shared, args.ict_seeds, args.work)
+    if not paths:
+        ap.print_usage(sys.stderr)
+        return 2
+    failed, report = 0, []
+    for path in paths:
+        head = Head(path, args.presets)
+        for r in run_checks(head, args.symmetric):
+            failed += not r.passed
+            print("%-28s %-10s %-4s %s" % (head.name[:28], r.check, "ok" if r.passed else "FAIL", r.detail))
+            report.append({"head": head.name, "check": r.check, "passed": r.passed, "value": r.value,
+                           "detail": r.detail})
+    print("rig_checks: %d of %d checks failed" % (failed, len(report)))
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(report, f, indent=1)
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
