@@ -230,6 +230,17 @@ def measure_head(rig, rest, iod, shapes):
     return results
 
 
+def blink_closure(rig, rest, iod, artist):
+    """How closed the left eye ends: the largest gap between its rims (% IOD)
+    as modelled, after the artist's eyeBlink_L and after ours. ICT's
+    expressions are offsets made on its mean face, so on a wide-eyed
+    identity the artist's blink leaves the eye open, and a low cosine there
+    says as much about the offset as about our blink."""
+    gap = lambda x: 100.0 * rig.eyelid_gap(x, 'L') / iod
+    return {'open': gap(rest), 'artist': gap(rest + artist['eyeBlink_L']),
+            'ours': gap(rig.evaluate(rest, blink_L=1.0))}
+
+
 def stats(values):
     """Numbers (None = not measurable) -> (mean, min) of the others, or (None, None)."""
     values = [v for v in values if v is not None]
@@ -279,7 +290,7 @@ def jaw_angle_note(table, compared):
             % (row['scale_mean'] * angle, angle, row['scale_mean']))
 
 
-def report_text(table, checks, compared, uncontrolled, heads):
+def report_text(table, checks, compared, uncontrolled, heads, closure):
     """Everything measured -> the printed report."""
     rows = [[name, ' + '.join(r['ict']), le.fmt(r['cosine_mean'], 3), le.fmt(r['cosine_min'], 3),
              le.fmt(r['error_pct_mean']), le.fmt(r['artist_pct_mean']), le.fmt(r['scale_mean'])]
@@ -300,6 +311,10 @@ def report_text(table, checks, compared, uncontrolled, heads):
                   for c in checks]
     lines += ['', 'issue checks (cosine >= %.1f on every head):' % ISSUE_TARGET,
               le.format_table(['check', 'shape', 'cos mean', 'cos min', 'heads ok', ''], check_rows)]
+    if closure:
+        rows = [[name, le.fmt(c['open']), le.fmt(c['artist']), le.fmt(c['ours'])] for name, c in closure.items()]
+        lines += ['', "left eye's largest gap between the rims, % IOD (closed: <= 1):",
+                  le.format_table(['head', 'open', 'artist eyeBlink_L', 'our blink_L'], rows)]
     return '\n'.join(lines)
 
 
@@ -329,7 +344,8 @@ def main(argv):
     compared, uncontrolled = pair_shapes(arkit, load_artist_shapes(args.shared))
 
     ict_triangles = native.read_obj(neutral_head(args.shared)['mesh'], load_images=False)['triangles']
-    per_head, iods = {}, {}
+    artist = load_artist_shapes(args.shared)
+    per_head, iods, closure = {}, {}, {}
     for head in heads_to_measure(args):
         try:
             rest, rig, iod, source = rig_head(native, head, ict_triangles)
@@ -337,6 +353,8 @@ def main(argv):
             print('%s: skipped: %s' % (head['name'], e), file=sys.stderr)
             continue
         per_head[head['name']] = measure_head(rig, rest, iod, compared)
+        if 'eyeBlink_L' in artist:
+            closure[head['name']] = blink_closure(rig, rest, iod, artist)
         iods[head['name']] = {'iod': iod, 'source': source}
     if not per_head:
         print('compare_ict_expressions: no head could be measured', file=sys.stderr)
@@ -344,11 +362,11 @@ def main(argv):
 
     table = summarize(compared, per_head)
     checks = issue_checks(table, per_head)
-    print(report_text(table, checks, compared, uncontrolled, list(per_head)))
+    print(report_text(table, checks, compared, uncontrolled, list(per_head), closure))
     if args.json:
         with open(args.json, 'w') as f:
             json.dump({'face_vertices': FACE_VERTS, 'target_cosine': ISSUE_TARGET,
-                       'heads': iods, 'per_head': per_head, 'table': table, 'checks': checks,
+                       'heads': iods, 'per_head': per_head, 'blink_closure': closure, 'table': table, 'checks': checks,
                        'no_control': dict(uncontrolled),
                        'controls': {s['arkit']: s['controls'] for s in compared}}, f, indent=1)
     return 0

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The demo: builds (installing what is missing), generates the sample head,
 # detects its landmarks with the CLI, scores them against the sample's
-# reference and renders a picture of both.
+# reference and renders a picture of both, then rigs it, checks what each
+# expression does and renders a grid of the expressions.
 #
 #   ./scripts/demo.sh            outputs in out/demo/
 #
@@ -50,9 +51,33 @@ echo "demo: rendering $OUT/landmarks.png (Blender, Cycles; takes a while)"
   }
 
 echo
+echo "demo: building the rig"
+"$BUILD_DIR/bin/facerig" rig "$OUT/sample_head.obj" -o "$OUT/rig.json"
+echo "demo: $OUT/rig.json written"
+"$BUILD_DIR/bin/facerig" pose "$OUT/sample_head.obj" --rig "$OUT/rig.json" --expression smile -o "$OUT/smile.obj"
+echo "demo: $OUT/smile.obj written (the smile preset)"
+
+echo
+echo "demo: what each expression does (scripts/rig_checks.py)"
+"$SYSTEM_PYTHON" scripts/rig_checks.py "$OUT/sample_head.obj" || true
+
+echo
+echo "demo: rendering $OUT/expressions.png (Blender, Cycles)"
+"$BLENDER" -b --factory-startup --python-exit-code 1 --python scripts/render_expressions.py -- \
+  "$OUT/sample_head.obj" "$OUT/expressions.png" --rig "$OUT/rig.json" --work-dir "$OUT/poses" \
+  </dev/null >"$OUT/render_expressions.log" 2>&1 || {
+    tail -n 30 "$OUT/render_expressions.log" >&2
+    echo "demo: rendering the expressions failed (full log: $OUT/render_expressions.log)" >&2
+    exit 1
+  }
+
+echo
 echo "demo: outputs in $ROOT/$OUT/"
 echo "  sample_head.obj, .mtl, sample_head_color.png   the generated head"
 echo "  sample_head_labels.png                        where its lips and brows are painted (train-texture input)"
 echo "  sample_head.landmarks.json                    its reference landmarks"
 echo "  landmarks.json                                the detected landmarks"
 echo "  landmarks.png                                 the render: detected (spheres), reference (white cubes)"
+echo "  rig.json                                      the rig: muscles, jaw, eyelids (facerig rig)"
+echo "  smile.obj                                     the head posed with the smile preset (facerig pose)"
+echo "  expressions.png                               a grid of the expression presets"

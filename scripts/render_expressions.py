@@ -66,7 +66,7 @@ REPO = os.path.dirname(SCRIPTS)
 sys.path.insert(0, SCRIPTS)
 import render_landmarks as rl  # noqa: E402  (its main only runs as a script)
 
-DEFAULT_FACERIG = os.path.join(REPO, 'build', 'bin', 'facerig')
+DEFAULT_FACERIG = os.path.join(os.environ.get('FACERIG_BUILD_DIR', os.path.join(REPO, 'build')), 'bin', 'facerig')
 DEFAULT_PRESETS = os.path.join(REPO, 'native', 'data', 'presets.json')
 DEFAULT_EXPRESSIONS = ('neutral', 'smile', 'surprise', 'anger', 'fear', 'sadness', 'disgust',
                        'confusion', 'blink', 'blink_L', 'blink_R', 'mouth_open')

@@ -12,8 +12,10 @@ namespace facerig {
 namespace {
 
 constexpr const char* kFitted = "eyeball part";
+// eyelid_gap leaves out this share of the opening at each corner, and the
+// turns ease in over it.
 constexpr double kGapTrim = 0.05;
-constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)  // eyelid_gap leaves out this share of the opening at each corner
+constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)
 
 // A vertex in the eye's chart: along the axis, the angle about it (0 straight
 // ahead, positive up) and the distance from the centre.

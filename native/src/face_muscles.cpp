@@ -5,8 +5,11 @@
 // in the skin at a landmark. Zone angles are in degrees; `share` is the fall-
 // off start as a share of the muscle's length (the paper's c), `reach` the
 // fall-off end, `strength` how far the skin near the fall-off start moves at
-// full contraction, as a share of the length. The values come from the
-// anatomy atlases' muscle paths scaled to the landmarks, not from a fit.
+// full contraction, as a share of the length. The paths come from the
+// anatomy atlases' muscle paths scaled to the landmarks, not from a fit; the
+// strengths were set so that a contraction of 1 moves about as far as ICT
+// FaceKit's artist-made shape for that muscle's action (seeds 7000-7004,
+// scripts/compare_ict_expressions.py's best scale), short of folding skin.
 #include "facerig/face_muscles.hpp"
 
 #include <cmath>
@@ -125,27 +128,27 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   const Vec3 cheekbone = lerp(ear, face.eye_outer(s), 0.55) + face.offset(s, 0, -0.08, 0);
   const Vec3 apex = on_bone(face, cheekbone), to_corner = mouth - apex, to_wing = wing - apex;
   const double omega = std::acos(std::clamp(to_corner.normalized().dot(to_wing.normalized()), -1.0, 1.0)) / kDeg;
-  add("zygomatic_major", cheekbone, mouth, {std::clamp(omega, 5.0, 40.0), 0.9, 1.3, 0.15});
+  add("zygomatic_major", cheekbone, mouth, {std::clamp(omega, 5.0, 40.0), 0.9, 1.3, 0.22});
   // Zygomatic minor: from the cheekbone below the outer eye to the upper lip's outer third.
   add("zygomatic_minor", lerp(ear, face.eye_outer(s), 0.55) + face.offset(s, 0, -0.10, 0), lerp(mouth, up, 0.35),
       {20, 0.7, 1.15, 0.12});
   // Levator labii superioris: from below the eye (infraorbital margin) to the upper lip.
   add("levator_labii_superioris", face.eye_centre(s) + face.offset(s, 0, -0.07, 0), lerp(up, mouth, 0.4),
-      {20, 0.7, 1.15, 0.12});
+      {20, 0.7, 1.15, 0.22});
   // Its alaeque nasi part: beside the nose bridge down to the wing (and the lip beneath).
-  add("levator_labii_alaeque_nasi", face.eye_inner(s) + face.offset(s, -0.01, -0.03, 0), wing, {18, 0.7, 1.3, 0.12});
+  add("levator_labii_alaeque_nasi", face.eye_inner(s) + face.offset(s, -0.01, -0.03, 0), wing, {18, 0.7, 1.3, 0.18});
   // Nasalis (paper: from the nose wing and tip): across the side of the nose.
   add("nasalis", wing + face.offset(s, 0.03, -0.01, 0), lerp(wing, face.nose_tip(), 0.5) + face.offset(s, 0, 0.03, 0),
       {25, 0.6, 1.2, 0.10});
   // Risorius: from the cheek's side at mouth height (the masseter's fascia).
-  add("risorius", mouth + face.offset(s, 0.22, 0, -0.12), mouth, {15, 0.75, 1.15, 0.15});
+  add("risorius", mouth + face.offset(s, 0.22, 0, -0.12), mouth, {15, 0.75, 1.15, 0.20});
   // Buccinator: shorter and deeper, along the cheek to the corner.
-  add("buccinator", mouth + face.offset(s, 0.12, 0, -0.10), mouth, {12, 0.7, 1.1, 0.10});
+  add("buccinator", mouth + face.offset(s, 0.12, 0, -0.10), mouth, {12, 0.7, 1.1, 0.30});
   // Depressor anguli oris: from the jaw's edge below the corner.
-  add("depressor_anguli_oris", mouth + face.offset(s, 0.05, -0.17, 0), mouth, {18, 0.75, 1.15, 0.15});
+  add("depressor_anguli_oris", mouth + face.offset(s, 0.05, -0.17, 0), mouth, {18, 0.75, 1.15, 0.20});
   // Depressor labii inferioris: from the jaw below the lower lip's outer part.
   const Vec3 lower_third = lerp(low, mouth, 0.4);
-  add("depressor_labii_inferioris", lower_third + face.offset(s, 0, -0.13, 0), lower_third, {18, 0.7, 1.15, 0.12});
+  add("depressor_labii_inferioris", lower_third + face.offset(s, 0, -0.13, 0), lower_third, {18, 0.7, 1.15, 0.20});
   // Mentalis: from the chin up into the skin below the lower lip.
   add("mentalis", low + face.offset(s, 0.03, -0.14, -0.01), low + face.offset(s, 0.03, -0.06, 0), {35, 0.6, 1.4, 0.10});
   // Frontalis: from the scalp's aponeurosis high on the forehead down to the
@@ -157,7 +160,7 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   const Shape brow_lift{40, 1.0, 1.4, 0.10};
   add("frontalis_inner", bi + face.offset(s, 0, 0.28, -0.03), bi, brow_lift);
   add("frontalis_major", bm + face.offset(s, 0, 0.28, -0.03), bm, brow_lift);
-  add("frontalis_outer", bo + face.offset(s, -0.02, 0.26, -0.03), bo, brow_lift);
+  add("frontalis_outer", bo + face.offset(s, -0.02, 0.26, -0.03), bo, {40, 1.0, 1.4, 0.18});
   const Vec3 between = lerp(bi, bm, 0.5);
   add("frontalis_secondary", between + face.offset(s, 0, 0.20, -0.02), between + face.offset(s, 0, 0.04, 0),
       {20, 0.7, 1.2, 0.10});

@@ -28,6 +28,9 @@ constexpr double kChinDrop = 1.1, kAngleExtra = 0.15;
 // In front of the hinges the weight rises over this band (head widths): the
 // skin over the ramus stretches; a narrow band folds it when the jaw turns.
 constexpr double kBehindBand = 0.08;
+// A separate part smaller than this many mouth widths across is a tooth
+// (it moves or stays whole); a larger one is gums, tongue, a mouth bag.
+constexpr double kSmallPart = 1.0;
 
 }  // namespace
 
@@ -74,17 +77,30 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
   Vec3 floor_normal = jaw.axis.cross(chin_floor - angle_floor).normalized();
   if (floor_normal.dot(f.up) < 0) floor_normal = -floor_normal;
   const double neck_band = o.neck_band * w;
-  // Separate parts: rigid when wholly on the jaw's side (lower teeth,
-  // tongue), still otherwise. The skin is weighted vertex by vertex.
-  std::vector<char> part_below(static_cast<size_t>(topo.part_count), 1);
-  for (int v = 0; v < topo.vertex_count(); ++v)
-    if (!skin[v] && (mesh.vertices.row(v).transpose() - on_cut).dot(n) > 0) part_below[topo.part[v]] = 0;
+  // Separate parts: a small one (a tooth) moves whole, with the jaw when
+  // its centre lies under the cut (upper incisors reach below the lip line,
+  // their centres do not); a large one (ICT's gums and tongue are one piece)
+  // is cut like the skin: its lower gums and tongue turn, its upper gums stay.
+  std::vector<Eigen::AlignedBox3d> box(static_cast<size_t>(topo.part_count));
+  std::vector<Vec3> centre(static_cast<size_t>(topo.part_count), Vec3::Zero());
+  std::vector<int> count(static_cast<size_t>(topo.part_count), 0);
+  for (int v = 0; v < topo.vertex_count(); ++v) {
+    if (skin[v]) continue;
+    const Vec3 p = mesh.vertices.row(v).transpose();
+    box[topo.part[v]].extend(p);
+    centre[topo.part[v]] += p;
+    ++count[topo.part[v]];
+  }
+  std::vector<double> part_weight(static_cast<size_t>(topo.part_count), -1);  // -1: cut vertex by vertex
+  for (int k = 0; k < topo.part_count; ++k)
+    if (count[k] && box[k].diagonal().norm() < kSmallPart * mouth_width)
+      part_weight[k] = (centre[k] / count[k] - on_cut).dot(n) < 0 ? 1.0 : 0.0;
   for (int v = 0; v < topo.vertex_count(); ++v) {
     const Vec3 p = mesh.vertices.row(v).transpose();
     const double below = -(p - on_cut).dot(n);  // > 0 on the jaw's side
     double weight = 0;
     if (!skin[v]) {
-      weight = part_below[topo.part[v]] ? 1.0 : 0.0;
+      weight = part_weight[topo.part[v]] >= 0 ? part_weight[topo.part[v]] : smoothstep(below / band);
     } else if (below > 0) {
       const Vec3& m = (p - jaw.hinge_L).norm() < (p - jaw.hinge_R).norm() ? jaw.hinge_L : jaw.hinge_R;
       weight = std::clamp((p - m).norm() / (chin_lip - m).norm(), 0.0, 1.0) * smoothstep(below / band) *

@@ -23,7 +23,10 @@ ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vect
     if (skin[v] && topo.representative[v] == v) points.emplace_back(mesh.vertices.row(v).transpose());
   if (points.size() < 8 || !(edge > 0)) return m;
   const SpatialGrid grid(points, 2 * edge);
-  const size_t step = std::max<size_t>(1, points.size() / kSamples);
+  // The first round looks at a tenth of the samples: most heads are not
+  // mirror images, and that is plain from a few.
+  const size_t fine = std::max<size_t>(1, points.size() / kSamples);
+  const size_t coarse = std::max<size_t>(1, points.size() / (kSamples / 10));
   std::vector<double> misfit;
   // A few rounds of "mirror, pair with the nearest, refit the plane": the
   // frame's plane is within a fraction of an edge of the true one.
@@ -31,7 +34,7 @@ ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vect
     Vec3 normal = Vec3::Zero(), middle = Vec3::Zero();
     int pairs = 0;
     misfit.clear();
-    for (size_t i = 0; i < points.size(); i += step) {
+    for (size_t i = 0; i < points.size(); i += round == 0 ? coarse : fine) {
       const int k = grid.nearest(reflect(points[i], m), 2 * edge);
       if (k < 0) {
         misfit.push_back(2.0);

@@ -112,6 +112,26 @@ TEST(Jaw, LowerTeethFollowRigidlyUpperTeethStay) {
   for (int v = s.upper_tooth_first; v < s.mesh.vertices.rows(); ++v) EXPECT_FALSE(w.count(v)) << v;
 }
 
+TEST(Jaw, ALargePartAcrossTheCutIsCutLikeTheSkin) {
+  // Gums and tongue in one piece, wider than the mouth, reaching from above
+  // the slit to well below it: its lower part turns with the jaw, its top stays.
+  Scene s = scene();
+  const Mesh gums = icosphere(3.0, 2, Vec3(0, -3.0, 3.0));
+  const int first = static_cast<int>(s.mesh.vertices.rows());
+  s.mesh = combine(s.mesh, gums);
+  s.topo = build_topology(s.mesh, 1e-9);
+  s.skin = largest_part_mask(s.mesh, s.topo);
+  const auto w = weight_of(build_jaw(s.mesh, s.topo, s.skin, s.l, s.f));
+  Eigen::Index top = 0, bottom = 0;
+  gums.vertices.col(1).maxCoeff(&top);
+  gums.vertices.col(1).minCoeff(&bottom);
+  top += first;
+  bottom += first;
+  EXPECT_FALSE(w.count(top));
+  ASSERT_TRUE(w.count(bottom));
+  EXPECT_EQ(w.at(bottom), 1.0);
+}
+
 TEST(Jaw, OpeningTurnsTheChinDownAndBackAboutTheHinges) {
   const Scene s = scene();
   const JawRig jaw = build_jaw(s.mesh, s.topo, s.skin, s.l, s.f);

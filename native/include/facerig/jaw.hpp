@@ -33,9 +33,10 @@ struct JawRig {
 
 // Paper 3.3: for a skin vertex F on the jaw's side of the cut, with M the
 // nearer hinge and Mc the lower lip's centre, w = |M F| / |M Mc| clipped to
-// [0, 1], times the blend across the cut. Separate parts (lower teeth, gums,
-// tongue) wholly on the jaw's side and inside the head follow rigidly (w = 1);
-// parts across or above the cut (upper teeth, eyeballs) do not move.
+// [0, 1], times the blend across the cut. Small separate parts (teeth)
+// whose centre lies on the jaw's side follow rigidly (w = 1), the others
+// (upper teeth, eyeballs) do not move; larger parts (gums and tongue in one
+// piece) are cut like the skin.
 // Missing hinges are estimated below the ear roots, or from the head's
 // proportions. Throws InputError when the mouth corners are missing.
 JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& landmarks,
