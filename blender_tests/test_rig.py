@@ -23,10 +23,10 @@ KNOWN_SHORTFALLS = {
     # The fixture's outer eye corners droop: its rims fall steeply there and
     # the closed rims stay 1.2 % IOD apart 6 % from the corner.
     ("sample_head.obj", "blink"): (1.5, "gap, % IOD"),
-    ("sample_head.obj", "no_flip"): (2, "triangles, at the inner eye corner in a blink"),
-    # ICT's eye occlusion shells, tear lines and lash cards are welded to
-    # its lids and fold as the lids close; 14 face triangles fold with them.
-    ("neutral.obj", "no_flip"): (400, "triangles, blink (lashes, occlusion) and sadness"),
+    # ICT's eye occlusion shells and tear lines, welded to its lids, fold as
+    # the lids close (about 120 triangles over blink, blink_L and blink_R),
+    # and about 10 triangles of the skin itself at the eye corners.
+    ("neutral.obj", "no_flip"): (200, "triangles folded over the three blink presets"),
 }
 
 

@@ -19,7 +19,8 @@ inter-ocular distance (IOD, outer eye corners):
   no_flip      no skin triangle turns over in any preset
   symmetry     (only with --symmetric, for a mirror-symmetric head such as
                ICT's neutral) symmetric presets move mirror vertices alike
-               (<= 1 % IOD)
+               (<= 1 % IOD; vertices without a mirror vertex within 0.5 %
+               IOD are left out)
 Prints one line per head and check; exits 1 when any check fails (2 on bad
 arguments). The same functions back blender_tests/test_rig_checks.py.
 """
@@ -59,8 +60,12 @@ class Head:
         self.detection = fn.detect_landmarks(self.rest, self.triangles, uvs=m.get("corner_uvs"),
                                              triangle_materials=m["triangle_material"], images=m.get("images"))
         self.rig = fn.build_rig(self.rest, self.triangles, self.detection)
-        self.part = fn.surface_fields(self.rest, self.triangles)["part"]
+        fields = fn.surface_fields(self.rest, self.triangles)
+        self.part = fields["part"]
         self.skin = self.part == np.bincount(self.part).argmax()
+        # the skin as modelled, without the shells and lashes welded onto it
+        piece = fields["piece"]
+        self.skin_proper = self.skin & (piece == np.bincount(piece[self.skin]).argmax())
         with open(presets_path) as f:
             self.presets = {p["name"]: p["controls"] for p in fn.parse_presets(f.read())}
         frame = self.detection["frame"]
@@ -238,22 +243,30 @@ def check_no_flip(h):
         count = int(np.sum(np.einsum("ij,ij->i", n0[ok], n1[ok]) <= 0))
         if count:
             flips[name] = count
+    proper = h.skin_proper[tris].all(axis=1)
+    on_skin = {}
+    for name in flips:
+        n1 = normals(h.pose(name), tris)
+        on_skin[name] = int(np.sum((np.einsum("ij,ij->i", n0, n1) <= 0) & ok & proper))
     return Result("no_flip", not flips, sum(flips.values()),
-                  "flipped: " + ", ".join("%s %d" % kv for kv in flips.items()) if flips else "none")
+                  "flipped: " + ", ".join("%s %d (%d on the skin proper)" % (k, v, on_skin[k]) for k, v in flips.items())
+                  if flips else "none")
 
 
-def mirror_partners(h, vertices):
-    """For each given vertex, the skin vertex nearest its mirror image (in
-    chunks: a dense distance matrix of the whole head would not fit)."""
+def mirror_partners(h, vertices, k=3):
+    """For each given vertex, the k skin vertices nearest its mirror image,
+    (n, k) (in chunks: a dense distance matrix of the whole head would not
+    fit). Several: film heads lay shells and lashes right on the skin, so the
+    vertex nearest a mirror image may belong to another piece."""
     skin_idx = np.nonzero(h.skin)[0]
     pts = h.rest[skin_idx]
     plane = h.nose @ h.left
-    out = np.empty(len(vertices), int)
+    out = np.empty((len(vertices), k), int)
     for start in range(0, len(vertices), 512):
         chunk = h.rest[vertices[start:start + 512]]
         mirrored = chunk - 2.0 * ((chunk @ h.left) - plane)[:, None] * h.left
         d = ((mirrored[:, None, :] - pts[None, :, :]) ** 2).sum(-1)
-        out[start:start + 512] = skin_idx[d.argmin(axis=1)]
+        out[start:start + 512] = skin_idx[np.argpartition(d, k, axis=1)[:, :k]]
     return out
 
 
@@ -262,11 +275,22 @@ def check_symmetry(h):
     mirror = np.eye(3) - 2.0 * np.outer(h.left, h.left)
     for name in SYMMETRIC_PRESETS:
         d = h.pose(name) - h.rest
-        moved = np.nonzero(h.skin & (np.linalg.norm(d, axis=1) > 1e-4 * h.iod))[0]
+        moved = np.nonzero(h.skin_proper & (np.linalg.norm(d, axis=1) > 1e-4 * h.iod))[0]
         if not len(moved):
             continue
-        partner = mirror_partners(h, moved)
-        err = 100.0 * np.linalg.norm(d[moved] - d[partner] @ mirror.T, axis=1).max() / h.iod
+        partners = mirror_partners(h, moved)
+        # The skin as modelled (ICT's occlusion shells welded onto its lids
+        # are not symmetric meshes), only vertices that have a mirror vertex
+        # (within 0.5 % IOD), and of those the partner that moves most like
+        # the mirror image.
+        image = h.rest[moved] @ mirror.T + 2.0 * (h.nose @ h.left) * h.left
+        near = np.linalg.norm(h.rest[partners] - image[:, None, :], axis=2) < 0.005 * h.iod
+        diff = np.linalg.norm(d[moved][:, None, :] - d[partners] @ mirror.T, axis=2)
+        diff = np.where(near, diff, np.inf).min(axis=1)
+        diff = diff[np.isfinite(diff)]
+        if not len(diff):
+            continue
+        err = 100.0 * diff.max() / h.iod
         if err > worst:
             worst, which = err, name
     return Result("symmetry", worst <= 1.0, worst, "largest mirror difference %.2f %% IOD (%s)" % (worst, which or "-"))

@@ -154,6 +154,7 @@ py::dict surface_fields(const DoubleArray& vertices, const IntArray& triangles) 
   out["normal_rate"] = f.normal_rate;
   out["gaussian_equalized"] = equalize_histogram(f.gaussian);
   out["part"] = int_array(topo.part);
+  out["piece"] = int_array(unwelded_parts(mesh));
   std::vector<int> boundary(topo.boundary.begin(), topo.boundary.end());
   out["boundary"] = int_array(boundary);
   return out;
@@ -331,7 +332,8 @@ PYBIND11_MODULE(facerig_native, m) {
         "what every feature search looked at, with colours=True the colour each vertex got. Raises InputError on bad input.");
   m.def("surface_fields", &surface_fields, py::arg("vertices"), py::arg("triangles"),
         "Per-vertex normals, mixed Voronoi area, Gaussian and mean curvature (Meyer 2002), normal change rate,\n"
-        "histogram-equalised Gaussian curvature, connected part and boundary flags.");
+        "histogram-equalised Gaussian curvature, connected part (coincident vertices welded), piece (connected\n"
+        "as the triangles index it, nothing welded) and boundary flags.");
   m.def("read_obj", &read_obj_file, py::arg("path"), py::arg("load_images") = false,
         "Read an OBJ file (OpenMesh) into arrays; load_images=True also decodes the materials' images.");
   py::class_<FaceRig>(m, "FaceRig",

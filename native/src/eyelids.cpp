@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "facerig/spatial_grid.hpp"
 #include "facerig/sphere_fit.hpp"
 
 namespace facerig {
@@ -141,6 +142,8 @@ std::vector<int> shortest_path(const std::unordered_map<int, std::vector<int>>& 
   return path;
 }
 
+bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid);
+
 // The opening: where the lids' outer surface has no triangles. Its rims are
 // the boundary edges of the outer lid triangles (those whose corners all lie
 // on the lid surface, outside the eyeball, near the eye); the largest
@@ -253,6 +256,12 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     const bool up = w != way.end() ? w->second > 0 : at[v].theta > line;
     (up ? upper : lower).push_back({at[v].s, at[v].theta, at[v].r, v});
   }
+  return rim_nodes(upper, lower, lid);
+}
+
+// The rims as functions of s: sorted, the lid's rim lists filled, each
+// rim's envelope, and closing nodes where the rims meet at the ends.
+bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid) {
   if (upper.size() < 2 || lower.size() < 2) return false;
   auto by_s = [](const RimNode& a, const RimNode& b) { return a.s < b.s; };
   std::sort(upper.begin(), upper.end(), by_s);
@@ -273,15 +282,82 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
   return true;
 }
 
+// The other eye's rims and the mirror plane that maps them onto this eye.
+struct MirroredRims {
+  const Eyelid* other;
+  MirrorPlane plane;
+};
+
+// This eye's rims as the mirror images of the other eye's (each the skin
+// vertex nearest a mirrored rim vertex): on a mirror-symmetric skin both eyes
+// then close alike, where found each on its own a threshold may let a rim
+// vertex in on one side only.
+bool mirrored_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const MirroredRims& m,
+                   const HeadFrame& f, std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid) {
+  std::vector<int> reps;
+  std::vector<Vec3> points;
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (skin[v] && topo.representative[v] == v) reps.push_back(v), points.emplace_back(mesh.vertices.row(v).transpose());
+  const double edge = median_edge_length(mesh, topo, skin);
+  if (points.empty() || !(edge > 0)) return false;
+  const SpatialGrid grid(points, edge);
+  const Vec3 n = m.plane.normal.normalized();
+  for (const auto& [from, to] : {std::pair{&m.other->upper_rim, &upper}, std::pair{&m.other->lower_rim, &lower}})
+    for (int v : *from) {
+      const Vec3 p = mesh.vertices.row(v).transpose();
+      const int k = grid.nearest(p - 2 * (p - m.plane.point).dot(n) * n, 2 * edge);
+      if (k < 0) continue;
+      const int w = reps[static_cast<size_t>(k)];
+      const Chart c = chart(mesh.vertices.row(w).transpose(), lid, f);
+      to->push_back({c.s, c.theta, c.r, w});
+    }
+  return rim_nodes(upper, lower, lid);
+}
+
+// A few rounds of averaging each lid vertex's turn and stretch with its
+// neighbours' (0 beyond the lids), the rims held: the turn is worked out
+// vertex by vertex from the chart, and where it changes fast between
+// neighbours (the corners, the shells and lashes welded to the margins) the
+// skin would fold over.
+void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds,
+                  double lid_limit) {
+  std::vector<double> turn(static_cast<size_t>(topo.vertex_count()), 0.0), stretch(turn);
+  for (size_t i = 0; i < lid.vertices.size(); ++i) {
+    turn[topo.representative[lid.vertices[i]]] = lid.turn[i];
+    stretch[topo.representative[lid.vertices[i]]] = lid.stretch[i];
+  }
+  for (int k = 0; k < rounds; ++k) {
+    std::vector<double> t2 = turn, s2 = stretch;
+    for (int v : lid.vertices) {
+      const int r = topo.representative[v];
+      if (r != v || rim.count(r)) continue;
+      double st = 0, ss = 0;
+      int n = 0;
+      topo.for_each_neighbour(r, [&](int u) { st += turn[u], ss += stretch[u], ++n; });
+      if (n) t2[r] = 0.5 * (turn[r] + st / n), s2[r] = 0.5 * (stretch[r] + ss / n);
+    }
+    turn.swap(t2);
+    stretch.swap(s2);
+  }
+  for (size_t i = 0; i < lid.vertices.size(); ++i) {
+    lid.turn[i] = turn[topo.representative[lid.vertices[i]]];
+    // (and still never into the eyeball)
+    const double r = (mesh.vertices.row(lid.vertices[i]).transpose() - lid.centre).norm();
+    lid.stretch[i] = std::max(stretch[topo.representative[lid.vertices[i]]], r > 0 ? std::min(0.0, lid_limit / r - 1) : 0.0);
+  }
+}
+
 Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                     const std::vector<char>& lid_skin, const std::vector<std::vector<int>>& parts, const Vec3& inner, const Vec3& outer,
-                    const HeadFrame& f, const EyelidOptions& o) {
+                    const HeadFrame& f, const EyelidOptions& o, const MirroredRims* mirrored = nullptr) {
   Eyelid lid;
   lid.axis = -f.left;  // about the right: a positive turn takes the front up
   place_eyeball(lid, mesh, parts, skin, inner, outer, f);
   std::vector<RimNode> upper, lower;
-  if (!find_rims(mesh, topo, lid_skin, f, chart(inner, lid, f), chart(outer, lid, f),
-                 lid.centre_from == kFitted, o, upper, lower, lid)) {
+  const bool found = mirrored ? mirrored_rims(mesh, topo, skin, *mirrored, f, upper, lower, lid)
+                              : find_rims(mesh, topo, lid_skin, f, chart(inner, lid, f), chart(outer, lid, f),
+                                          lid.centre_from == kFitted, o, upper, lower, lid);
+  if (!found) {
     lid.note = "no opening between the lids (the eye is modelled closed): a blink moves nothing";
     return lid;
   }
@@ -333,6 +409,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     lid.turn.push_back(turn);
     lid.stretch.push_back(c.r > 0 ? lift / c.r : 0.0);
   }
+  smooth_turns(lid, mesh, topo, on_rim, o.smoothing, lid_limit);
   return lid;
 }
 
@@ -369,7 +446,7 @@ std::vector<char> lid_surface(const Mesh& mesh, const std::vector<char>& skin) {
 }  // namespace
 
 EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& l,
-                        const HeadFrame& f, const EyelidOptions& o) {
+                        const HeadFrame& f, const EyelidOptions& o, const MirrorPlane* mirror) {
   for (Landmark k : {Landmark::eye_inner_L, Landmark::eye_outer_L, Landmark::eye_inner_R, Landmark::eye_outer_R})
     if (!l[k].found)
       throw InputError(std::string("the eyelids need the eye corners; ") + landmark_name(k) + " is missing");
@@ -378,8 +455,10 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
   EyelidRig rig;
   rig.left = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_L].position,
                           l[Landmark::eye_outer_L].position, f, o);
+  const MirroredRims from_left{&rig.left, mirror ? *mirror : MirrorPlane{}};
   rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
-                           l[Landmark::eye_outer_R].position, f, o);
+                           l[Landmark::eye_outer_R].position, f, o,
+                           mirror && !rig.left.upper_rim.empty() ? &from_left : nullptr);
   return rig;
 }
 

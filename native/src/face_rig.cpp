@@ -65,7 +65,8 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
                         "put on the mirror plane");
   rig.muscles = build_muscle_rig(mesh, skin, used, rig.frame);
   rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw);
-  rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids);
+  const MirrorPlane plane{mirror.point, mirror.normal, mirror.misfit};
+  rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids, mirror.found ? &plane : nullptr);
   rig.landmarks = rig.muscles.muscles.placed;
   for (const auto& [k, h] : {std::pair{Landmark::jaw_hinge_L, rig.jaw.hinge_L}, std::pair{Landmark::jaw_hinge_R, rig.jaw.hinge_R}})
     if (!rig.landmarks[k].found) {

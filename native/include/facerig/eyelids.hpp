@@ -8,6 +8,7 @@
 
 #include "facerig/frame.hpp"
 #include "facerig/landmarks.hpp"
+#include "facerig/symmetry.hpp"
 #include "facerig/topology.hpp"
 
 namespace facerig {
@@ -31,6 +32,9 @@ struct EyelidOptions {
   double inner_reach = 1.45, outer_reach = 2.0;
   // The opening is looked for this share of the corner distance beyond each corner.
   double corner_margin = 0.2;
+  // Rounds of averaging the turns with the neighbours' (the rims held), so
+  // that neighbouring vertices never turn very differently.
+  int smoothing = 10;
 };
 
 struct Eyelid {
@@ -58,9 +62,12 @@ struct EyelidRig {
 // lid vertex turns so that the rims meet at `meet` of the opening, fading
 // with its angle beyond its rim and its distance from the centre. An eye
 // modelled closed has no gap: its lid gets no vertices and a note. Throws
-// InputError when the eye corners are missing.
+// InputError when the eye corners are missing. With `mirror` (a skin that is
+// its own mirror image across it) the right eye's rims are the mirror images
+// of the left's, so both close alike.
 EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                        const Landmarks& landmarks, const HeadFrame& frame, const EyelidOptions& options = {});
+                        const Landmarks& landmarks, const HeadFrame& frame, const EyelidOptions& options = {},
+                        const MirrorPlane* mirror = nullptr);
 
 // Turns each of the lid's vertices by amount * turn about the axis through
 // the centre and scales its distance from the centre by 1 + amount * stretch
