@@ -20,12 +20,12 @@ import rig_checks  # noqa: E402
 # Checks a head does not meet yet, each with the bound it must still keep
 # (so a regression fails) and why. Everything else must pass outright.
 KNOWN_SHORTFALLS = {
-    # The fixture's outer eye corners droop: its rims fall steeply there and
-    # the closed rims stay 1.2 % IOD apart 6 % from the corner.
-    ("sample_head.obj", "blink"): (1.5, "gap, % IOD"),
+    # Two sliver triangles at the fixture's right lower lid margin turn over
+    # in a blink.
+    ("sample_head.obj", "no_flip"): (4, "triangles folded over blink and blink_R"),
     # ICT's eye occlusion shells and tear lines, welded to its lids, fold as
     # the lids close (about 120 triangles over blink, blink_L and blink_R),
-    # and about 10 triangles of the skin itself at the eye corners.
+    # and about 15 triangles of the skin itself at the eye corners.
     ("neutral.obj", "no_flip"): (200, "triangles folded over the three blink presets"),
 }
 

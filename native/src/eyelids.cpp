@@ -22,11 +22,13 @@ constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie near
 // ahead, positive up) and the distance from the centre.
 struct Chart {
   double s, theta, r;
+  double rho;  // distance from the axis: what a turn keeps and a stretch changes
 };
 
 Chart chart(const Vec3& p, const Eyelid& lid, const HeadFrame& f) {
   const Vec3 d = p - lid.centre;
-  return {d.dot(lid.axis), std::atan2(d.dot(f.up), d.dot(f.front)), d.norm()};
+  const double s = d.dot(lid.axis);
+  return {s, std::atan2(d.dot(f.up), d.dot(f.front)), d.norm(), (d - s * lid.axis).norm()};
 }
 
 // 1 at t <= 0, 0 at t >= 1, a raised cosine between (no kink where it ends).
@@ -82,19 +84,19 @@ void place_eyeball(Eyelid& lid, const Mesh& mesh, const std::vector<std::vector<
 }
 
 struct RimNode {
-  double s, theta, r;
+  double s, theta, rho;
   int vertex;  // -1 for the closing nodes at the opening's ends
 };
 
-// The rim's angle and distance from the centre at s, interpolated between
+// The rim's angle and distance from the axis at s, interpolated between
 // its nodes (clamped to the ends).
 std::pair<double, double> rim_at(const std::vector<RimNode>& rim, double s) {
   auto hi = std::lower_bound(rim.begin(), rim.end(), s, [](const RimNode& n, double x) { return n.s < x; });
-  if (hi == rim.begin()) return {hi->theta, hi->r};
-  if (hi == rim.end()) return {rim.back().theta, rim.back().r};
+  if (hi == rim.begin()) return {hi->theta, hi->rho};
+  if (hi == rim.end()) return {rim.back().theta, rim.back().rho};
   const auto lo = hi - 1;
   const double t = hi->s > lo->s ? (s - lo->s) / (hi->s - lo->s) : 0.0;
-  return {lo->theta + t * (hi->theta - lo->theta), lo->r + t * (hi->r - lo->r)};
+  return {lo->theta + t * (hi->theta - lo->theta), lo->rho + t * (hi->rho - lo->rho)};
 }
 
 // The rim as a function of s: where it runs almost straight up or down (at
@@ -166,7 +168,7 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     if (!lid_skin[v] || topo.representative[v] != v) continue;
     const Vec3 p = mesh.vertices.row(v).transpose();
     const double r = (p - lid.centre).norm();
-    at[v] = r < 2 * o.outer_reach * lid.radius ? chart(p, lid, f) : Chart{0, 0, r};  // (far: only r is looked at)
+    at[v] = r < 2 * o.outer_reach * lid.radius ? chart(p, lid, f) : Chart{0, 0, r, r};  // (far: only r is looked at)
     outside[v] = r > clear;  // no other limit here: a limit would cut edges that look like rims
   }
   // Edges of the outer triangles, and how many of those triangles share each.
@@ -254,7 +256,7 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     const auto w = way.find(v);
     const double line = a.theta + (at[v].s - a.s) / std::max(b.s - a.s, 1e-300) * (b.theta - a.theta);
     const bool up = w != way.end() ? w->second > 0 : at[v].theta > line;
-    (up ? upper : lower).push_back({at[v].s, at[v].theta, at[v].r, v});
+    (up ? upper : lower).push_back({at[v].s, at[v].theta, at[v].rho, v});
   }
   return rim_nodes(upper, lower, lid);
 }
@@ -275,7 +277,7 @@ bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid&
     const RimNode& u = first ? upper.front() : upper.back();
     const RimNode& l = first ? lower.front() : lower.back();
     const RimNode& end = (first ? u.s < l.s : u.s > l.s) ? u : l;
-    const RimNode corner{end.s, end.theta, end.r, -1};
+    const RimNode corner{end.s, end.theta, end.rho, -1};
     auto& other = &end == &u ? lower : upper;
     other.insert(first ? other.begin() : other.end(), corner);
   }
@@ -309,7 +311,7 @@ bool mirrored_rims(const Mesh& mesh, const Topology& topo, const std::vector<cha
       if (k < 0) continue;
       const int w = reps[static_cast<size_t>(k)];
       const Chart c = chart(mesh.vertices.row(w).transpose(), lid, f);
-      to->push_back({c.s, c.theta, c.r, w});
+      to->push_back({c.s, c.theta, c.rho, w});
     }
   return rim_nodes(upper, lower, lid);
 }
@@ -342,8 +344,63 @@ void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std
   for (size_t i = 0; i < lid.vertices.size(); ++i) {
     lid.turn[i] = turn[topo.representative[lid.vertices[i]]];
     // (and still never into the eyeball)
-    const double r = (mesh.vertices.row(lid.vertices[i]).transpose() - lid.centre).norm();
-    lid.stretch[i] = std::max(stretch[topo.representative[lid.vertices[i]]], r > 0 ? std::min(0.0, lid_limit / r - 1) : 0.0);
+    const Vec3 d = mesh.vertices.row(lid.vertices[i]).transpose() - lid.centre;
+    const double s = d.dot(lid.axis), rho = (d - s * lid.axis).norm();
+    const double rho_limit = std::sqrt(std::max(0.0, lid_limit * lid_limit - s * s));
+    lid.stretch[i] = std::max(stretch[topo.representative[lid.vertices[i]]],
+                              rho > 0 ? std::min(0.0, rho_limit / rho - 1) : 0.0);
+  }
+}
+
+// Where a full blink still turns a triangle over, its vertices (rims
+// excepted) take their neighbours' mean turn and stretch, and again, until
+// none turns over or the rounds run out: the chart's turns are smooth but
+// the skin at the eye's corners is creased too sharply for them.
+void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds) {
+  std::unordered_map<int, size_t> index;
+  for (size_t i = 0; i < lid.vertices.size(); ++i) index.emplace(lid.vertices[i], i);
+  std::vector<Eigen::Index> near;  // triangles with a lid vertex
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (index.count(mesh.triangles(t, k))) {
+        near.push_back(t);
+        break;
+      }
+  auto normal = [&](const Points& x, Eigen::Index t) {
+    const Vec3 a = x.row(mesh.triangles(t, 0)).transpose(), b = x.row(mesh.triangles(t, 1)).transpose(),
+               c = x.row(mesh.triangles(t, 2)).transpose();
+    return Vec3((b - a).cross(c - a));
+  };
+  for (int round = 0; round < rounds; ++round) {
+    Points x = mesh.vertices;
+    blink(x, lid, 1.0);
+    std::unordered_set<int> folded;
+    for (Eigen::Index t : near) {
+      const Vec3 before = normal(mesh.vertices, t);
+      if (before.squaredNorm() > 0 && before.dot(normal(x, t)) <= 0)
+        for (int k = 0; k < 3; ++k)
+          if (!rim.count(topo.representative[mesh.triangles(t, k)])) folded.insert(topo.representative[mesh.triangles(t, k)]);
+    }
+    if (folded.empty()) return;
+    // Each folded vertex (and its copies) takes the mean of its neighbours' values.
+    std::unordered_map<int, std::pair<double, double>> value;
+    for (int v : folded) {
+      double t = 0, st = 0;
+      int n = 0;
+      topo.for_each_neighbour(v, [&](int u) {
+        const auto it = index.find(u);
+        t += it == index.end() ? 0.0 : lid.turn[it->second];
+        st += it == index.end() ? 0.0 : lid.stretch[it->second];
+        ++n;
+      });
+      if (n) value[v] = {t / n, st / n};
+    }
+    for (size_t i = 0; i < lid.vertices.size(); ++i) {
+      const auto it = value.find(topo.representative[lid.vertices[i]]);
+      if (it == value.end()) continue;
+      lid.turn[i] = it->second.first;
+      lid.stretch[i] = std::max(0.0, it->second.second);  // (no nearer the eyeball than as modelled)
+    }
   }
 }
 
@@ -382,7 +439,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     double turn, lift;
     if (on_rim.count(v)) {  // a rim vertex meets the other rim exactly, wherever its own zigzag puts it
       turn = meet - c.theta;
-      lift = r_meet - c.r;
+      lift = r_meet - c.rho;
     } else if (c.theta >= tu) {
       const double w = fade((c.theta - tu) / o.upper_span);
       turn = -(1 - e) * (1 - o.meet) * opening * w;
@@ -403,13 +460,15 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     turn *= reach;
     // Matching the rims' distances never takes skin into the eyeball: none
     // goes nearer than the lid surface's own limit, nor nearer at all from inside it.
-    lift = std::max(lift * reach, std::min(0.0, lid_limit - c.r));
+    const double rho_limit = std::sqrt(std::max(0.0, lid_limit * lid_limit - c.s * c.s));
+    lift = std::max(lift * reach, std::min(0.0, rho_limit - c.rho));
     if (std::abs(turn) < 1e-9) continue;
     lid.vertices.push_back(v);
     lid.turn.push_back(turn);
-    lid.stretch.push_back(c.r > 0 ? lift / c.r : 0.0);
+    lid.stretch.push_back(c.rho > 0 ? lift / c.rho : 0.0);
   }
   smooth_turns(lid, mesh, topo, on_rim, o.smoothing, lid_limit);
+  unfold(lid, mesh, topo, on_rim, o.unfold_rounds);
   return lid;
 }
 
@@ -467,7 +526,10 @@ void blink(Points& x, const Eyelid& lid, double amount) {
   for (size_t i = 0; i < lid.vertices.size(); ++i) {
     const Eigen::AngleAxisd turn(amount * lid.turn[i], lid.axis);
     const int v = lid.vertices[i];
-    x.row(v) = (lid.centre + (1 + amount * lid.stretch[i]) * (turn * (x.row(v).transpose() - lid.centre))).transpose();
+    const Vec3 d = x.row(v).transpose() - lid.centre;
+    const double along = d.dot(lid.axis);
+    x.row(v) = (lid.centre + along * lid.axis + (1 + amount * lid.stretch[i]) * (turn * (d - along * lid.axis)))
+                   .transpose();
   }
 }
 

@@ -35,6 +35,8 @@ struct EyelidOptions {
   // Rounds of averaging the turns with the neighbours' (the rims held), so
   // that neighbouring vertices never turn very differently.
   int smoothing = 10;
+  // Rounds of relaxing the turns where a full blink still folds the skin.
+  int unfold_rounds = 8;
 };
 
 struct Eyelid {
@@ -45,7 +47,7 @@ struct Eyelid {
   std::vector<int> eyeball_parts;  // parts of the mesh that are this eyeball (they never move)
   std::vector<int> vertices;   // the vertices a blink moves
   std::vector<double> turn;    // one each: radians at a full blink (negative: down)
-  std::vector<double> stretch; // one each: relative change of the distance to the centre at a full blink
+  std::vector<double> stretch; // one each: relative change of the distance from the axis at a full blink
   std::vector<int> upper_rim, lower_rim;  // the rims' vertices, in order along the axis
   std::string note;            // when nothing moves: why (no opening: the eye is modelled closed)
 };
@@ -70,9 +72,9 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
                         const MirrorPlane* mirror = nullptr);
 
 // Turns each of the lid's vertices by amount * turn about the axis through
-// the centre and scales its distance from the centre by 1 + amount * stretch
+// the centre and scales its distance from the axis by 1 + amount * stretch
 // (amount 1: closed; 0: as modelled). The stretch only matches the two rims'
-// distances (a few per cent), so lid skin outside the eyeball stays outside.
+// distances (a few per cent) and never takes lid skin into the eyeball.
 void blink(Points& positions, const Eyelid& lid, double amount);
 
 // How far from closed the eye is at `positions`: the largest distance between
