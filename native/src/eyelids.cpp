@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -287,7 +288,7 @@ bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid&
 // The other eye's rims and the mirror plane that maps them onto this eye.
 struct MirroredRims {
   const Eyelid* other;
-  MirrorPlane plane;
+  const ExactMirror* plane;
 };
 
 // This eye's rims as the mirror images of the other eye's (each the skin
@@ -303,11 +304,11 @@ bool mirrored_rims(const Mesh& mesh, const Topology& topo, const std::vector<cha
   const double edge = median_edge_length(mesh, topo, skin);
   if (points.empty() || !(edge > 0)) return false;
   const SpatialGrid grid(points, edge);
-  const Vec3 n = m.plane.normal.normalized();
+  const Vec3 n = m.plane->normal.normalized();
   for (const auto& [from, to] : {std::pair{&m.other->upper_rim, &upper}, std::pair{&m.other->lower_rim, &lower}})
     for (int v : *from) {
       const Vec3 p = mesh.vertices.row(v).transpose();
-      const int k = grid.nearest(p - 2 * (p - m.plane.point).dot(n) * n, 2 * edge);
+      const int k = grid.nearest(p - 2 * (p - m.plane->point).dot(n) * n, 2 * edge);
       if (k < 0) continue;
       const int w = reps[static_cast<size_t>(k)];
       const Chart c = chart(mesh.vertices.row(w).transpose(), lid, f);
@@ -316,6 +317,36 @@ bool mirrored_rims(const Mesh& mesh, const Topology& topo, const std::vector<cha
   return rim_nodes(upper, lower, lid);
 }
 
+// A lid's turns and stretches by representative vertex (0 off the lid), so
+// neighbours can be averaged.
+struct LidValues {
+  std::vector<double> turn, stretch;
+
+  LidValues(const Eyelid& lid, const Topology& topo)
+      : turn(static_cast<size_t>(topo.vertex_count()), 0.0), stretch(turn) {
+    for (size_t i = 0; i < lid.vertices.size(); ++i) {
+      turn[topo.representative[lid.vertices[i]]] = lid.turn[i];
+      stretch[topo.representative[lid.vertices[i]]] = lid.stretch[i];
+    }
+  }
+  // The mean over the one-ring of representative r: (turn, stretch).
+  std::pair<double, double> around(const Topology& topo, int r) const {
+    double t = 0, st = 0;
+    int n = 0;
+    topo.for_each_neighbour(r, [&](int u) { t += turn[u], st += stretch[u], ++n; });
+    return n ? std::pair{t / n, st / n} : std::pair{turn[r], stretch[r]};
+  }
+  // Back into the lid (copies take their representative's values), each
+  // stretch no less than `least(vertex)`.
+  template <class Least> void store(Eyelid& lid, const Topology& topo, Least&& least) const {
+    for (size_t i = 0; i < lid.vertices.size(); ++i) {
+      const int r = topo.representative[lid.vertices[i]];
+      lid.turn[i] = turn[r];
+      lid.stretch[i] = std::max(stretch[r], least(lid.vertices[i]));
+    }
+  }
+};
+
 // A few rounds of averaging each lid vertex's turn and stretch with its
 // neighbours' (0 beyond the lids), the rims held: the turn is worked out
 // vertex by vertex from the chart, and where it changes fast between
@@ -323,33 +354,24 @@ bool mirrored_rims(const Mesh& mesh, const Topology& topo, const std::vector<cha
 // skin would fold over.
 void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds,
                   double lid_limit) {
-  std::vector<double> turn(static_cast<size_t>(topo.vertex_count()), 0.0), stretch(turn);
-  for (size_t i = 0; i < lid.vertices.size(); ++i) {
-    turn[topo.representative[lid.vertices[i]]] = lid.turn[i];
-    stretch[topo.representative[lid.vertices[i]]] = lid.stretch[i];
-  }
+  LidValues values(lid, topo);
   for (int k = 0; k < rounds; ++k) {
-    std::vector<double> t2 = turn, s2 = stretch;
+    LidValues next = values;
     for (int v : lid.vertices) {
-      const int r = topo.representative[v];
-      if (r != v || rim.count(r)) continue;
-      double st = 0, ss = 0;
-      int n = 0;
-      topo.for_each_neighbour(r, [&](int u) { st += turn[u], ss += stretch[u], ++n; });
-      if (n) t2[r] = 0.5 * (turn[r] + st / n), s2[r] = 0.5 * (stretch[r] + ss / n);
+      if (topo.representative[v] != v || rim.count(v)) continue;
+      const auto [t, st] = values.around(topo, v);
+      next.turn[v] = 0.5 * (values.turn[v] + t);
+      next.stretch[v] = 0.5 * (values.stretch[v] + st);
     }
-    turn.swap(t2);
-    stretch.swap(s2);
+    values = std::move(next);
   }
-  for (size_t i = 0; i < lid.vertices.size(); ++i) {
-    lid.turn[i] = turn[topo.representative[lid.vertices[i]]];
-    // (and still never into the eyeball)
-    const Vec3 d = mesh.vertices.row(lid.vertices[i]).transpose() - lid.centre;
+  // (and still never into the eyeball)
+  values.store(lid, topo, [&](int v) {
+    const Vec3 d = mesh.vertices.row(v).transpose() - lid.centre;
     const double s = d.dot(lid.axis), rho = (d - s * lid.axis).norm();
     const double rho_limit = std::sqrt(std::max(0.0, lid_limit * lid_limit - s * s));
-    lid.stretch[i] = std::max(stretch[topo.representative[lid.vertices[i]]],
-                              rho > 0 ? std::min(0.0, rho_limit / rho - 1) : 0.0);
-  }
+    return rho > 0 ? std::min(0.0, rho_limit / rho - 1) : 0.0;
+  });
 }
 
 // Where a full blink still turns a triangle over, its vertices (rims
@@ -357,15 +379,11 @@ void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std
 // none turns over or the rounds run out: the chart's turns are smooth but
 // the skin at the eye's corners is creased too sharply for them.
 void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds) {
-  std::unordered_map<int, size_t> index;
-  for (size_t i = 0; i < lid.vertices.size(); ++i) index.emplace(lid.vertices[i], i);
+  const std::unordered_set<int> on_lid(lid.vertices.begin(), lid.vertices.end());
   std::vector<Eigen::Index> near;  // triangles with a lid vertex
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
-    for (int k = 0; k < 3; ++k)
-      if (index.count(mesh.triangles(t, k))) {
-        near.push_back(t);
-        break;
-      }
+    if (on_lid.count(mesh.triangles(t, 0)) || on_lid.count(mesh.triangles(t, 1)) || on_lid.count(mesh.triangles(t, 2)))
+      near.push_back(t);
   auto normal = [&](const Points& x, Eigen::Index t) {
     const Vec3 a = x.row(mesh.triangles(t, 0)).transpose(), b = x.row(mesh.triangles(t, 1)).transpose(),
                c = x.row(mesh.triangles(t, 2)).transpose();
@@ -382,25 +400,11 @@ void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unor
           if (!rim.count(topo.representative[mesh.triangles(t, k)])) folded.insert(topo.representative[mesh.triangles(t, k)]);
     }
     if (folded.empty()) return;
-    // Each folded vertex (and its copies) takes the mean of its neighbours' values.
-    std::unordered_map<int, std::pair<double, double>> value;
-    for (int v : folded) {
-      double t = 0, st = 0;
-      int n = 0;
-      topo.for_each_neighbour(v, [&](int u) {
-        const auto it = index.find(u);
-        t += it == index.end() ? 0.0 : lid.turn[it->second];
-        st += it == index.end() ? 0.0 : lid.stretch[it->second];
-        ++n;
-      });
-      if (n) value[v] = {t / n, st / n};
-    }
-    for (size_t i = 0; i < lid.vertices.size(); ++i) {
-      const auto it = value.find(topo.representative[lid.vertices[i]]);
-      if (it == value.end()) continue;
-      lid.turn[i] = it->second.first;
-      lid.stretch[i] = std::max(0.0, it->second.second);  // (no nearer the eyeball than as modelled)
-    }
+    LidValues values(lid, topo);
+    const LidValues before = values;
+    for (int r : folded) std::tie(values.turn[r], values.stretch[r]) = before.around(topo, r);
+    // (no nearer the eyeball than as modelled where relaxed)
+    values.store(lid, topo, [&](int v) { return folded.count(topo.representative[v]) ? 0.0 : -1.0; });
   }
 }
 
@@ -505,7 +509,7 @@ std::vector<char> lid_surface(const Mesh& mesh, const std::vector<char>& skin) {
 }  // namespace
 
 EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& l,
-                        const HeadFrame& f, const EyelidOptions& o, const MirrorPlane* mirror) {
+                        const HeadFrame& f, const EyelidOptions& o, const ExactMirror* mirror) {
   for (Landmark k : {Landmark::eye_inner_L, Landmark::eye_outer_L, Landmark::eye_inner_R, Landmark::eye_outer_R})
     if (!l[k].found)
       throw InputError(std::string("the eyelids need the eye corners; ") + landmark_name(k) + " is missing");
@@ -514,7 +518,7 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
   EyelidRig rig;
   rig.left = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_L].position,
                           l[Landmark::eye_outer_L].position, f, o);
-  const MirroredRims from_left{&rig.left, mirror ? *mirror : MirrorPlane{}};
+  const MirroredRims from_left{&rig.left, mirror};
   rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
                            l[Landmark::eye_outer_R].position, f, o,
                            mirror && !rig.left.upper_rim.empty() ? &from_left : nullptr);

@@ -32,8 +32,8 @@ Followers find_followers(const Mesh& mesh, const Topology& topo, const std::vect
     }
   if (skin_points.empty()) return out;
   const SpatialGrid grid(std::move(skin_points), max_distance);
-  // A part follows only when all of it is near the skin: the nearest skin
-  // vertex of each of its vertices, or none (-2) for the whole part.
+  // A part follows only when all of it is near the skin: each vertex's
+  // nearest skin vertex, and per part whether every vertex had one.
   std::vector<int> anchor(static_cast<size_t>(topo.vertex_count()), -1);
   std::vector<char> near(static_cast<size_t>(topo.part_count), 1);
   for (int v = 0; v < topo.vertex_count(); ++v) {
@@ -65,8 +65,7 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
                         "put on the mirror plane");
   rig.muscles = build_muscle_rig(mesh, skin, used, rig.frame);
   rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw);
-  const MirrorPlane plane{mirror.point, mirror.normal, mirror.misfit};
-  rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids, mirror.found ? &plane : nullptr);
+  rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids, mirror.found ? &mirror : nullptr);
   rig.landmarks = rig.muscles.muscles.placed;
   for (const auto& [k, h] : {std::pair{Landmark::jaw_hinge_L, rig.jaw.hinge_L}, std::pair{Landmark::jaw_hinge_R, rig.jaw.hinge_R}})
     if (!rig.landmarks[k].found) {

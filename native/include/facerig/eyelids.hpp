@@ -8,7 +8,7 @@
 
 #include "facerig/frame.hpp"
 #include "facerig/landmarks.hpp"
-#include "facerig/symmetry.hpp"
+#include "facerig/mirror_landmarks.hpp"
 #include "facerig/topology.hpp"
 
 namespace facerig {
@@ -69,7 +69,7 @@ struct EyelidRig {
 // of the left's, so both close alike.
 EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                         const Landmarks& landmarks, const HeadFrame& frame, const EyelidOptions& options = {},
-                        const MirrorPlane* mirror = nullptr);
+                        const ExactMirror* mirror = nullptr);
 
 // Turns each of the lid's vertices by amount * turn about the axis through
 // the centre and scales its distance from the axis by 1 + amount * stretch
