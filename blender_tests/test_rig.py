@@ -23,10 +23,10 @@ KNOWN_SHORTFALLS = {
     # Two sliver triangles at the fixture's right lower lid margin turn over
     # in a blink.
     ("sample_head.obj", "no_flip"): (4, "triangles folded over blink and blink_R"),
-    # ICT's eye occlusion shells and tear lines, welded to its lids, fold as
-    # the lids close (about 120 triangles over blink, blink_L and blink_R),
-    # and about 15 triangles of the skin itself at the eye corners.
-    ("neutral.obj", "no_flip"): (200, "triangles folded over the three blink presets"),
+    # ICT's eye occlusion shells, welded to its lids, fold as the lids close
+    # (about 30 triangles over blink, blink_L and blink_R), and about 30 of
+    # the skin itself behind the upper lid margin at the eye corners.
+    ("neutral.obj", "no_flip"): (80, "triangles folded over the three blink presets"),
 }
 
 

@@ -22,8 +22,9 @@ struct EyelidOptions {
   // upper lid does most of a blink).
   double meet = 0.1;
   // What lies between the rims closes to this share of the opening, so that
-  // nothing collapses to zero area.
-  double squeeze = 0.01;
+  // nothing collapses to zero area (film heads weld occlusion shells across
+  // the opening: squeezed flatter, they fold).
+  double squeeze = 0.1;
   // The upper and lower lids' turns fade (raised cosine) to nothing this many
   // radians beyond their rims (the lid crease, the lid-cheek junction).
   double upper_span = 0.9, lower_span = 0.6;
