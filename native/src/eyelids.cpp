@@ -297,13 +297,10 @@ struct MirroredRims {
 // vertex in on one side only.
 bool mirrored_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const MirroredRims& m,
                    const HeadFrame& f, std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid) {
-  std::vector<int> reps;
-  std::vector<Vec3> points;
-  for (int v = 0; v < topo.vertex_count(); ++v)
-    if (skin[v] && topo.representative[v] == v) reps.push_back(v), points.emplace_back(mesh.vertices.row(v).transpose());
+  const std::vector<int> reps = representatives(topo, skin);
   const double edge = median_edge_length(mesh, topo, skin);
-  if (points.empty() || !(edge > 0)) return false;
-  const SpatialGrid grid(points, edge);
+  if (reps.empty() || !(edge > 0)) return false;
+  const SpatialGrid grid(positions(mesh, reps), edge);
   const Vec3 n = m.plane->normal.normalized();
   for (const auto& [from, to] : {std::pair{&m.other->upper_rim, &upper}, std::pair{&m.other->lower_rim, &lower}})
     for (int v : *from) {

@@ -23,15 +23,9 @@ Followers find_followers(const Mesh& mesh, const Topology& topo, const std::vect
                          const std::vector<char>& still_part, double max_distance) {
   Followers out;
   if (!(max_distance > 0)) return out;
-  std::vector<int> skin_index;
-  std::vector<Vec3> skin_points;
-  for (int v = 0; v < topo.vertex_count(); ++v)
-    if (skin[v] && topo.representative[v] == v) {
-      skin_index.push_back(v);
-      skin_points.emplace_back(mesh.vertices.row(v).transpose());
-    }
-  if (skin_points.empty()) return out;
-  const SpatialGrid grid(std::move(skin_points), max_distance);
+  const std::vector<int> skin_index = representatives(topo, skin);
+  if (skin_index.empty()) return out;
+  const SpatialGrid grid(positions(mesh, skin_index), max_distance);
   // A part follows only when all of it is near the skin: each vertex's
   // nearest skin vertex, and per part whether every vertex had one.
   std::vector<int> anchor(static_cast<size_t>(topo.vertex_count()), -1);

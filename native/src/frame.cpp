@@ -13,13 +13,6 @@ namespace {
 
 constexpr double kMinNoseProminence = 0.05;
 
-std::vector<int> skin_vertices(const Topology& topo, const std::vector<char>& skin) {
-  std::vector<int> out;
-  for (int v = 0; v < topo.vertex_count(); ++v)
-    if (skin[v] && topo.representative[v] == v) out.push_back(v);
-  return out;
-}
-
 Vec3 row(const Mesh& m, int v) { return m.vertices.row(v).transpose(); }
 
 double median(std::vector<double> v) {
@@ -163,7 +156,7 @@ std::vector<char> largest_part_mask(const Mesh& mesh, const Topology& topo) {
 
 HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                        const FrameOptions& options) {
-  const std::vector<int> all = skin_vertices(topo, skin);
+  const std::vector<int> all = representatives(topo, skin);
   if (all.size() < 50)
     throw InputError("the mesh is too small to be a head (" + std::to_string(all.size()) +
                      " vertices on its largest part)");

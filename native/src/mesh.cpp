@@ -53,4 +53,11 @@ Mesh MeshBuilder::finish(bool has_uvs) const {
   return mesh;
 }
 
+std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices) {
+  std::vector<Vec3> out;
+  out.reserve(vertices.size());
+  for (int v : vertices) out.emplace_back(mesh.vertices.row(v).transpose());
+  return out;
+}
+
 }  // namespace facerig

@@ -18,9 +18,7 @@ ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vect
   ExactMirror m;
   m.point = f.nose;
   m.normal = f.left;
-  std::vector<Vec3> points;
-  for (int v = 0; v < topo.vertex_count(); ++v)
-    if (skin[v] && topo.representative[v] == v) points.emplace_back(mesh.vertices.row(v).transpose());
+  const std::vector<Vec3> points = positions(mesh, representatives(topo, skin));
   if (points.size() < 8 || !(edge > 0)) return m;
   const SpatialGrid grid(points, 2 * edge);
   // The first round looks at a tenth of the samples: most heads are not
@@ -50,13 +48,12 @@ ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vect
     if (pairs == 0 || normal.norm() == 0) return m;
     m.normal = normal.normalized();
     m.point = middle / pairs;
+    // (the misfit of the plane this round started from)
+    std::nth_element(misfit.begin(), misfit.begin() + static_cast<long>(misfit.size() / 2), misfit.end());
+    m.misfit = misfit[misfit.size() / 2];
     // A scan or an asymmetric model is off by about an edge: no need to refine further.
-    std::vector<double> sorted = misfit;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
-    if (sorted[sorted.size() / 2] > 10 * tolerance) break;
+    if (m.misfit > 10 * tolerance) break;
   }
-  std::nth_element(misfit.begin(), misfit.begin() + static_cast<long>(misfit.size() / 2), misfit.end());
-  m.misfit = misfit[misfit.size() / 2];
   m.found = m.misfit < tolerance;
   if (m.normal.dot(f.left) < 0) m.normal = -m.normal;
   return m;

@@ -139,6 +139,13 @@ std::vector<double> part_areas(const Mesh& mesh, const Topology& topo) {
   return area;
 }
 
+std::vector<int> representatives(const Topology& topo, const std::vector<char>& mask) {
+  std::vector<int> out;
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (mask[v] && topo.representative[v] == v) out.push_back(v);
+  return out;
+}
+
 double median_edge_length(const Mesh& mesh, const Topology& topo, const std::vector<char>& mask) {
   std::vector<double> e;
   for (int v = 0; v < topo.vertex_count(); ++v)

@@ -33,6 +33,9 @@ struct Mesh {
   Points vertex_colours;         // V x 3 RGB in 0..1 (OBJ "v x y z r g b", colour attributes), or empty
 };
 
+// The positions of the given vertices (for point queries such as SpatialGrid).
+std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices);
+
 // Checks what every stage relies on and throws InputError with the reason:
 // at least one triangle, indices in range, finite coordinates, UV/material
 // arrays of matching size, finite vertex colours.

@@ -41,6 +41,10 @@ std::vector<double> part_areas(const Mesh& mesh, const Topology& topo);
 // Per part: 1 when the part has no open boundary (an eyeball, a tooth).
 std::vector<char> closed_parts(const Topology& topo);
 
+// The representatives (one vertex per welded position) of the masked
+// vertices, in index order.
+std::vector<int> representatives(const Topology& topo, const std::vector<char>& mask);
+
 // Median length of the edges between the masked representatives (0 when
 // there are none): the mesh's own scale for "a few edges", so that blends and
 // gaps never get narrower than the triangles they cross.
