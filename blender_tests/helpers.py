@@ -179,3 +179,78 @@ def scene_state():
         props = {k: (o[k] if isinstance(o[k], (int, float, str)) else repr(o[k])) for k in o.keys()}
         state[o.name] = (o.type, tuple(tuple(r) for r in o.matrix_world), props)
     return state
+
+
+def _digest(values):
+    import hashlib
+    return hashlib.sha1(np.ascontiguousarray(values).tobytes()).hexdigest()
+
+
+def _collection_values(collection, attribute, width, dtype=np.float32):
+    values = np.empty(len(collection) * width, dtype=dtype)
+    collection.foreach_get(attribute, values)
+    return values
+
+
+def _props(idblock):
+    return {k: (idblock[k] if isinstance(idblock[k], (int, float, str)) else repr(idblock[k])) for k in idblock.keys()}
+
+
+def head_snapshot(obj):
+    """Everything of a head a rig must leave as it found it: geometry, shape
+    keys (data, values, relations, drivers), vertex groups and weights,
+    modifiers, materials, UVs, attributes, custom properties, transform."""
+    mesh = obj.data
+    snap = {"vertices": _digest(_collection_values(mesh.vertices, "co", 3)),
+            "matrix": tuple(tuple(r) for r in obj.matrix_world), "parent": obj.parent and obj.parent.name,
+            "object_props": _props(obj), "mesh_props": _props(mesh),
+            "materials": [s.material and s.material.name for s in obj.material_slots],
+            "modifiers": [(m.name, m.type, m.show_viewport, m.show_render) for m in obj.modifiers],
+            "uv_layers": [(u.name, _digest(_collection_values(u.data, "uv", 2))) for u in mesh.uv_layers],
+            "attributes": sorted((a.name, a.domain, a.data_type) for a in mesh.attributes),
+            "active_colour": (mesh.color_attributes.active_color_index, mesh.color_attributes.render_color_index),
+            "active_shape_key_index": obj.active_shape_key_index,
+            "vertex_groups": [(g.name, g.lock_weight) for g in obj.vertex_groups],
+            "active_vertex_group": obj.vertex_groups.active_index}
+    weights = []
+    for v in mesh.vertices:
+        for g in v.groups:
+            weights.append((v.index, g.group, round(g.weight, 6)))
+    snap["weights"] = _digest(np.array(weights, dtype=np.float64))
+    key = mesh.shape_keys
+    snap["shape_keys"] = None if key is None else [
+        (b.name, b.value, b.relative_key.name, b.slider_min, b.slider_max, b.mute, b.vertex_group,
+         _digest(_collection_values(b.data, "co", 3))) for b in key.key_blocks]
+    anim = key.animation_data if key is not None else None
+    snap["key_drivers"] = None if anim is None else sorted(
+        (d.data_path, d.driver.expression) for d in anim.drivers)
+    return snap
+
+
+def data_names():
+    """The names of every datablock a rig could add, by kind."""
+    return {kind: sorted(b.name for b in getattr(bpy.data, kind))
+            for kind in ("objects", "meshes", "armatures", "curves", "actions", "collections", "materials")}
+
+
+class RecordingLayout:
+    """Stands in for a panel's layout: records what draw() puts in it (boxes,
+    columns and rows are the same recorder)."""
+    def __init__(self):
+        self.labels, self.props, self.operators = [], [], []
+
+    def label(self, text="", icon='NONE'):
+        self.labels.append(text)
+
+    def prop(self, data, name, **kwargs):
+        # A typo in a property name must fail the test.
+        data.path_resolve(name) if name.startswith("[") else getattr(data, name)
+        self.props.append(name)
+
+    def operator(self, idname, **kwargs):
+        self.operators.append(idname)
+
+    def box(self, **kwargs):
+        return self
+
+    column = row = box

@@ -73,21 +73,6 @@ class AddonRegistrationTest(unittest.TestCase):
         self.assertFalse(bpy.ops.facerig.detect_landmarks.poll())   # not a mesh
 
 
-class _Layout:
-    """Records what a panel draws."""
-    def __init__(self):
-        self.labels, self.operators = [], []
-
-    def label(self, text="", icon='NONE'):
-        self.labels.append(text)
-
-    def operator(self, idname, **kwargs):
-        self.operators.append(idname)
-
-    def box(self):
-        return self
-
-
 class PanelTest(unittest.TestCase):
     def setUp(self):
         helpers.fresh_scene()
@@ -95,13 +80,14 @@ class PanelTest(unittest.TestCase):
     def draw(self):
         from facerig import panels
         stand_in = type("PanelStandIn", (), {})()
-        stand_in.layout = _Layout()
+        stand_in.layout = helpers.RecordingLayout()
         panels.FACERIG_PT_main.draw(stand_in, bpy.context)
         return stand_in.layout
 
     def test_draws_the_button(self):
         layout = self.draw()
-        self.assertEqual(layout.operators, ["facerig.detect_landmarks"])
+        self.assertEqual(layout.operators, ["facerig.auto_rig", "facerig.rebuild_rig", "facerig.remove_rig",
+                                            "facerig.detect_landmarks"])
 
     def test_draws_the_diagnosis_when_the_module_is_missing(self):
         saved = native.available, native.diagnosis

@@ -12,12 +12,14 @@ bl_info = {
 
 
 def register():
-    from . import operators, panels
+    from . import operators, panels, preferences
+    preferences.register()
     operators.register()
     panels.register()
 
 
 def unregister():
-    from . import operators, panels
+    from . import operators, panels, preferences
     panels.unregister()
     operators.unregister()
+    preferences.unregister()

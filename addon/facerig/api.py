@@ -4,12 +4,40 @@
     result = fr.detect_landmarks(bpy.context.active_object)
     result["landmarks"]["nose_tip"]["xyz"]     # in the object's local space
 
-More (auto_rig, rebuild, remove) comes with the rig.
-"""
-from . import mesh_io, native
-from .errors import FaceRigError
+    summary = fr.auto_rig(head)                # the whole rig; see auto_rig's options
+    fr.rebuild(head)                           # after dragging landmark markers
+    fr.remove(head)                            # the mesh exactly as before
 
-__all__ = ["FaceRigError", "detect_landmarks", "landmark_names"]
+Every function raises FaceRigError (a ValueError) with a message for users
+on bad input, and changes nothing then.
+"""
+import json
+import math
+import time
+
+import bpy
+import numpy as np
+
+from . import data_files, markers, mesh_io, native
+from . import rig as rig_build
+from .errors import FaceRigError
+from .rig import record
+
+__all__ = ["FaceRigError", "detect_landmarks", "landmark_names", "auto_rig", "rebuild", "remove",
+           "is_rigged", "controller", "rig_info", "OPTIONS"]
+
+# auto_rig's options and their defaults (the operator and the preferences offer the same).
+OPTIONS = {
+    "use_colour": True,        # lips and brows from the skin's colour (texture or colour attribute)
+    "use_axis_hint": True,     # Blender's +Z up / -Y front as a hint, when the head is roughly so
+    "up": None, "front": None,  # explicit axis hints in the object's local space (override the above)
+    "texture_models": None,    # a `facerig train-texture` file; None: the built-in models
+    "arkit_shapes": True,      # the 52 ARKit-named shape keys
+    "blink_steps": 4,          # in-between keys per blink, so the lid follows the eyeball's curve
+    "preset_actions": True,    # an Action per preset
+    "pictures": True,          # curvature colour attributes and the muscle curve object
+    "presets": None,           # a presets JSON file; None: the add-on's presets.json
+}
 
 
 def _vector(v, what):
@@ -60,23 +88,258 @@ def detect_landmarks(obj, use_world_space=False, up=None, front=None, use_colour
     Raises FaceRigError (a ValueError) for bad input: not a mesh, an empty
     mesh, a mesh that is not a head, or the native module missing.
     """
+    return _detector(obj, use_world_space, use_colour, texture_models)(up, front)
+
+
+def _detector(obj, use_world_space, use_colour, texture_models):
+    """detect(up, front) over the object's mesh and colour, read once (images are large)."""
     module = native.get()
     vertices, triangles, uvs = mesh_io.mesh_arrays(obj, use_world_space=use_world_space)
     materials, images, vertex_colours, notes = (mesh_io.surface_colour(obj) if use_colour
                                                 else (None, None, None, []))
-    try:
-        result = module.detect_landmarks(vertices, triangles, uvs=uvs, triangle_materials=materials,
-                                         images=images, vertex_colors=vertex_colours,
-                                         texture_models=_texture_models(texture_models),
-                                         up=_vector(up, "up"), front=_vector(front, "front"))
-    except module.InputError as e:
-        raise FaceRigError("'%s': %s" % (obj.name, e)) from None
-    result["colour_notes"] = notes
-    result["object"] = obj.name
-    result["space"] = "world" if use_world_space else "local"
-    return result
+    models = _texture_models(texture_models)
+
+    def detect(up=None, front=None):
+        try:
+            result = module.detect_landmarks(vertices, triangles, uvs=uvs, triangle_materials=materials,
+                                             images=images, vertex_colors=vertex_colours, texture_models=models,
+                                             up=_vector(up, "up"), front=_vector(front, "front"))
+        except module.InputError as e:
+            raise FaceRigError("'%s': %s" % (obj.name, e)) from None
+        result["colour_notes"] = notes
+        result["object"] = obj.name
+        result["space"] = "world" if use_world_space else "local"
+        return result
+    return detect
 
 
 def landmark_names():
     """The 21 landmark names, in the detector's order."""
     return list(native.get().landmark_names())
+
+
+# -- the rig ------------------------------------------------------------------
+
+# Blender's convention, in world space. Used as a hint only when the detected
+# axes agree with it to within this angle: a head imported lying down or
+# facing +Y keeps its own detected axes.
+_BLENDER_UP, _BLENDER_FRONT = (0.0, 0.0, 1.0), (0.0, -1.0, 0.0)
+_HINT_AGREEMENT_DEGREES = 30.0
+
+
+def _check_head(obj):
+    mesh_io.mesh_arrays(obj, with_uvs=False)      # raises for non-mesh, empty, Edit Mode
+    if obj.data.users > 1:
+        raise FaceRigError("'%s' shares its mesh with %d other objects: make it single-user first "
+                           "(Object > Relations > Make Single User)" % (obj.name, obj.data.users - 1))
+    if obj.library is not None or obj.data.library is not None:
+        raise FaceRigError("'%s' is linked from another file: make it local first" % obj.name)
+
+
+def _local_direction(obj, world_direction):
+    m = np.array(obj.matrix_world, dtype=np.float64).reshape(4, 4)[:3, :3]
+    d = np.linalg.solve(m, np.asarray(world_direction, dtype=np.float64))
+    return (d / np.linalg.norm(d)).tolist()
+
+
+def _angle(a, b):
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    c = np.dot(a, b) / (np.linalg.norm(a) * np.linalg.norm(b))
+    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
+
+
+def _detect(obj, o):
+    """Detection in the object's local space, with Blender's axes as a hint when they fit."""
+    detect = _detector(obj, False, o["use_colour"], o["texture_models"])
+    if o["up"] is not None or o["front"] is not None:
+        return detect(o["up"], o["front"])
+    found = detect()
+    if o["use_axis_hint"]:
+        up, front = _local_direction(obj, _BLENDER_UP), _local_direction(obj, _BLENDER_FRONT)
+        frame = found["frame"]
+        if (_angle(frame["up"], up) < _HINT_AGREEMENT_DEGREES
+                and _angle(frame["front"], front) < _HINT_AGREEMENT_DEGREES):
+            found = detect(up, front)
+    return found
+
+
+def _options(options):
+    unknown = sorted(set(options) - set(OPTIONS))
+    if unknown:
+        raise FaceRigError("unknown option(s) %s; the options are %s" % (", ".join(unknown), ", ".join(OPTIONS)))
+    o = dict(OPTIONS, **options)
+    o["up"], o["front"] = _vector(o["up"], "up"), _vector(o["front"], "front")
+    if not isinstance(o["blink_steps"], int) or not 1 <= o["blink_steps"] <= 16:
+        raise FaceRigError("blink_steps must be a whole number from 1 to 16, got %r" % (o["blink_steps"],))
+    return o
+
+
+def _presets(module, path):
+    text = data_files.read_text("presets.json") if path is None else _read(path, "presets")
+    try:
+        return module.parse_presets(text)
+    except module.InputError as e:
+        raise FaceRigError("the presets file: %s" % e) from None
+
+
+def _read(path, what):
+    try:
+        with open(path) as f:
+            return f.read()
+    except OSError as e:
+        raise FaceRigError("cannot read the %s file '%s': %s" % (what, path, e.strerror)) from None
+
+
+def _arkit():
+    return json.loads(data_files.read_text("arkit.json"))["presets"]
+
+
+def _stored_detection(detection):
+    """What a rebuild needs of a detection: the landmark positions and the head frame."""
+    return {"landmarks": {n: (None if lm is None else {"xyz": list(lm["xyz"])})
+                          for n, lm in detection["landmarks"].items()},
+            "frame": {k: detection["frame"][k] for k in ("left", "up", "front", "nose_tip", "width")}}
+
+
+def _mark(obj, scene, landmarks):
+    m = mesh_io.world_matrix(obj)
+    points = {n: (None if lm is None else tuple(mesh_io.transform_points(m, lm["xyz"])[0]))
+              for n, lm in landmarks.items()}
+    found = [p for p in points.values() if p is not None]
+    spread = np.ptp(np.array(found), axis=0).max() if len(found) > 1 else 1.0
+    made = markers.write_markers(scene, points, source_name=obj.name, size=max(spread * 0.02, 1e-6), head=obj)
+    for name, empty in made.items():
+        empty["facerig_how"] = landmarks[name].get("how", "detected")
+
+
+def _build(obj, o, detection, scene, progress, timings):
+    module = native.get()
+    rest, triangles, _ = mesh_io.mesh_arrays(obj, with_uvs=False)
+    t0 = time.perf_counter()
+    try:
+        native_rig = module.build_rig(rest, triangles, detection)
+    except module.InputError as e:
+        raise FaceRigError("'%s': %s" % (obj.name, e)) from None
+    fields = module.surface_fields(rest, triangles) if o["pictures"] else None
+    presets = _presets(module, o["presets"])
+    timings["rig"] = (time.perf_counter() - t0) * 1000
+    t0 = time.perf_counter()
+    made = rig_build.write(obj, native_rig, rest, presets, _arkit() if o["arkit_shapes"] else None,
+                           dict(o, fields=fields), scene, _stored_detection(detection),
+                           progress=lambda f: progress(0.3 + 0.7 * f))
+    made["options"] = {k: v for k, v in o.items() if k != "fields"}
+    record.write(obj, made)
+    timings["blender"] = (time.perf_counter() - t0) * 1000
+    return native_rig, made
+
+
+def _summary(obj, native_rig, made, timings):
+    return {"object": obj.name, "muscles": len(made["muscles"]), "shape_keys": len(made["shape_keys"]),
+            "arkit_keys": len(made["arkit_keys"]), "presets": made["controls"].get("preset", []),
+            "controller": controller(obj).name, "notes": made["notes"],
+            "landmarks": {n: lm for n, lm in native_rig.landmarks.items()}, "timings_ms": timings}
+
+
+def _undoable(obj, work):
+    """Runs work(); if it fails half-way, takes off whatever it had made."""
+    try:
+        return work()
+    except BaseException:
+        rig_build.remove(obj)
+        raise
+
+
+def auto_rig(obj, scene=None, progress=None, **options):
+    """Detects the landmarks of a head mesh object and rigs it (see OPTIONS for options).
+
+    Replaces a rig the add-on made before, and only that: the user's shape
+    keys, vertex groups, modifiers, materials and custom properties stay.
+    Adds to the head: a shape key per muscle (FaceRig_<muscle>), blink
+    in-between keys (FaceRig_blink_<L|R>_<k>), the ARKit keys (Apple's
+    names), vertex groups FaceRig_jaw and FaceRig_head, an Armature modifier
+    FaceRig_jaw, colour attributes FaceRig_curvature and FaceRig_normal_change;
+    and in the collection FaceRig_<head>: the controller FaceRig_<head>_controls
+    (a slider per muscle, preset, jaw and blink, driving all of it), the
+    armature FaceRig_<head>_rig and the muscle curves; Actions
+    FaceRig_<head>_<preset>; landmark markers in "FaceRig Landmarks".
+    progress: optional callable(fraction 0..1). Returns a summary dict
+    {"object", "muscles", "shape_keys", "arkit_keys", "presets", "controller",
+    "notes", "landmarks", "timings_ms"}.
+    """
+    o = _options(options)
+    _check_head(obj)
+    scene = scene or bpy.context.scene
+    progress = progress or (lambda f: None)
+    timings = {}
+    t0 = time.perf_counter()
+    rig_build.remove(obj)
+    detection = _detect(obj, o)
+    timings["detect"] = (time.perf_counter() - t0) * 1000
+    progress(0.3)
+
+    def work():
+        native_rig, made = _build(obj, o, detection, scene, progress, timings)
+        _mark(obj, scene, native_rig.landmarks)
+        return native_rig, made
+    native_rig, made = _undoable(obj, work)
+    timings["total"] = (time.perf_counter() - t0) * 1000
+    progress(1.0)
+    return _summary(obj, native_rig, made, timings)
+
+
+def _from_markers(obj, stored):
+    """The stored detection with the landmarks where the head's markers now are."""
+    placed = markers.read_markers(head=obj)
+    if not placed:
+        raise FaceRigError("'%s' has no landmark markers to rebuild from (were they deleted?): "
+                           "run Auto-rig face again" % obj.name)
+    inverse = np.linalg.inv(mesh_io.world_matrix(obj))
+    landmarks = {n: None for n in stored["landmarks"]}
+    for name, xyz in placed.items():
+        landmarks[name] = {"xyz": mesh_io.transform_points(inverse, xyz)[0].tolist()}
+    return dict(stored, landmarks=landmarks)
+
+
+def rebuild(obj, scene=None, progress=None):
+    """Rigs the head again from its landmark markers as they are now (an
+    artist moved some), without detecting again. Same options as the rig
+    it replaces. Returns auto_rig's summary."""
+    made = record.read(obj)
+    if made is None:
+        raise FaceRigError("'%s' has no Face Rig to rebuild: run Auto-rig face first" % obj.name)
+    _check_head(obj)
+    detection = _from_markers(obj, made["detection"])
+    o = _options(made.get("options", {}))
+    timings = {}
+    t0 = time.perf_counter()
+    rig_build.remove(obj)
+    native_rig, made = _undoable(obj, lambda: _build(obj, o, detection, scene or bpy.context.scene,
+                                                      progress or (lambda f: None), timings))
+    timings["total"] = (time.perf_counter() - t0) * 1000
+    return _summary(obj, native_rig, made, timings)
+
+
+def remove(obj):
+    """Takes the rig and the head's landmark markers off; the mesh is as before
+    auto_rig. Returns True when there was a rig."""
+    if obj is None or obj.type != 'MESH':
+        raise FaceRigError("remove needs a mesh object")
+    had = rig_build.remove(obj)
+    markers.remove_markers(head=obj)
+    return had
+
+
+def is_rigged(obj):
+    return obj is not None and obj.type == 'MESH' and record.read(obj) is not None
+
+
+def controller(obj):
+    """The head's controller empty (its custom properties are the sliders), or None."""
+    found = record.tagged(obj).get("controller", [])
+    return found[0] if found else None
+
+
+def rig_info(obj):
+    """The head's record: what the rig made ({"shape_keys", "arkit_keys",
+    "vertex_groups", "modifiers", "controls": {group: [property]}, "notes", ...}), or None."""
+    return record.read(obj)

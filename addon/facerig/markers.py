@@ -1,9 +1,11 @@
 """Landmark markers: one empty per landmark in the "FaceRig Landmarks" collection.
 
-Markers are empties named FaceRig_<landmark>, parented to nothing, at world
-positions, tagged with the custom property "facerig_landmark" (the landmark
-name). Only tagged empties are ever removed, so the user's own objects stay
-untouched, even ones put into the collection or sharing a marker's name.
+Markers are empties named FaceRig_<landmark> at world positions, tagged with
+the custom property "facerig_landmark" (the landmark name) and "facerig_head"
+(the head object they mark, an ID pointer that survives renaming). Only
+tagged empties are ever removed, and only the given head's, so the user's own
+objects and other heads' markers stay untouched. An artist drags a wrong
+marker and "Rebuild rig" reads them back (`read_markers`).
 """
 import bpy
 from mathutils import Vector
@@ -12,6 +14,7 @@ COLLECTION_NAME = "FaceRig Landmarks"
 PREFIX = "FaceRig_"
 TAG = "facerig_landmark"
 SOURCE = "facerig_source"
+HEAD = "facerig_head"
 
 
 def marker_name(landmark):
@@ -26,12 +29,16 @@ def find_collection():
     return bpy.data.collections.get(COLLECTION_NAME)
 
 
-def markers(collection=None):
-    """The marker empties in the collection, {landmark: object}."""
+def _marks(obj, head):
+    return head is None or obj.get(HEAD) == head
+
+
+def markers(collection=None, head=None):
+    """The marker empties in the collection, {landmark: object}; only head's when given."""
     collection = collection or find_collection()
     if collection is None:
         return {}
-    return {obj[TAG]: obj for obj in collection.objects if is_marker(obj)}
+    return {obj[TAG]: obj for obj in collection.objects if is_marker(obj) and _marks(obj, head)}
 
 
 def _in_tree(parent, collection):
@@ -47,22 +54,25 @@ def _ensure_collection(scene):
     return collection
 
 
-def remove_markers(collection=None):
-    """Deletes the marker empties (only those) from the collection; returns how many."""
-    found = list(markers(collection).values())
+def remove_markers(collection=None, head=None):
+    """Deletes the marker empties (only those; only head's when given); returns how many.
+    The collection goes too once nothing is left in it."""
+    collection = collection or find_collection()
+    found = list(markers(collection, head).values())
     for obj in found:
         bpy.data.objects.remove(obj, do_unlink=True)
+    if collection is not None and not collection.objects and not collection.children and head is not None:
+        bpy.data.collections.remove(collection)
     return len(found)
 
 
-def write_markers(scene, points, source_name="", size=1.0, confidences=None):
-    """Replaces the markers by one empty per landmark in points {name: world xyz}.
-
-    Names whose point is None get no marker. size is the empties' display size.
-    Returns {landmark: empty}.
+def write_markers(scene, points, source_name="", size=1.0, confidences=None, head=None):
+    """Replaces the markers (head's, when given) by one empty per landmark in
+    points {name: world xyz}. Names whose point is None get no marker.
+    size is the empties' display size. Returns {landmark: empty}.
     """
+    remove_markers(find_collection(), head)
     collection = _ensure_collection(scene)
-    remove_markers(collection)
     made = {}
     for name, xyz in points.items():
         if xyz is None:
@@ -73,6 +83,8 @@ def write_markers(scene, points, source_name="", size=1.0, confidences=None):
         empty.location = Vector(xyz)
         empty[TAG] = name
         empty[SOURCE] = source_name
+        if head is not None:
+            empty[HEAD] = head
         if confidences and confidences.get(name) is not None:
             empty["facerig_confidence"] = float(confidences[name])
         collection.objects.link(empty)
@@ -80,6 +92,7 @@ def write_markers(scene, points, source_name="", size=1.0, confidences=None):
     return made
 
 
-def read_markers(collection=None):
+def read_markers(collection=None, head=None):
     """{landmark: world position (x, y, z)} from the markers, for rebuilding after edits."""
-    return {name: tuple(obj.matrix_world.translation) for name, obj in markers(collection).items()}
+    bpy.context.view_layer.update()   # a marker just made or moved has a stale matrix_world
+    return {name: tuple(obj.matrix_world.translation) for name, obj in markers(collection, head).items()}

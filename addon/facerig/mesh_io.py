@@ -4,13 +4,16 @@ and the colour the materials' images or colour attributes give the mesh.
 Reads with foreach_get only (no per-vertex Python loops) and never changes the
 object or its mesh: the triangulation comes from the mesh's loop triangles
 (a runtime cache Blender keeps for drawing), the coordinates are the mesh's
-own (modifiers are not applied: the rig is built on the base mesh).
+own (its Basis shape key when it has one; modifiers are not applied: the rig
+is built on the base mesh).
 """
 import re
 
 import numpy as np
 
 from .errors import FaceRigError
+
+OWN_PREFIX = "FaceRig_"
 
 
 def _check(obj):
@@ -39,6 +42,18 @@ def transform_points(matrix, points):
     return points @ matrix[:3, :3].T + matrix[:3, 3]
 
 
+def rest_positions(obj):
+    """(N, 3) float64: the mesh's reference shape key (Basis) when it has
+    shape keys, else its vertices. The rig is built on, and its keys are
+    relative to, these positions."""
+    mesh = obj.data
+    n = len(mesh.vertices)
+    co = np.empty(n * 3, dtype=np.float32)
+    key = mesh.shape_keys
+    (key.reference_key.data if key is not None else mesh.vertices).foreach_get("co", co)
+    return co.reshape(n, 3).astype(np.float64)
+
+
 def mesh_arrays(obj, use_world_space=False, with_uvs=True):
     """A mesh object as arrays for the native core.
 
@@ -51,10 +66,7 @@ def mesh_arrays(obj, use_world_space=False, with_uvs=True):
     Raises FaceRigError for a non-mesh object, an empty mesh or Edit Mode.
     """
     mesh = _check(obj)
-    n = len(mesh.vertices)
-    co = np.empty(n * 3, dtype=np.float32)
-    mesh.vertices.foreach_get("co", co)
-    vertices = co.reshape(n, 3).astype(np.float64)
+    vertices = rest_positions(obj)
 
     mesh.calc_loop_triangles()
     tris = mesh.loop_triangles
@@ -142,7 +154,7 @@ def _vertex_colours(mesh):
     or None when the mesh has none."""
     attrs = getattr(mesh, "color_attributes", None)
     attr = attrs.active_color if attrs is not None else None
-    if attr is None:
+    if attr is None or attr.name.startswith(OWN_PREFIX):   # our own pictures are not the skin's colour
         return None
     n = len(attr.data)
     rgba = np.empty(n * 4, dtype=np.float32)

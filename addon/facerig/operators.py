@@ -2,7 +2,7 @@
 import bpy
 import numpy as np
 
-from . import api, markers, mesh_io, native
+from . import api, markers, mesh_io, native, preferences
 from .errors import FaceRigError
 from .registration import class_registrar
 
@@ -18,6 +18,58 @@ def _marker_size(world_points):
     return max(d * 0.04, 1e-6)
 
 
+def _head_poll(cls, context, need_rig=False):
+    """Whether a head operator can run; says why not (shown on the greyed-out button)."""
+    obj = context.active_object
+    if obj is None:
+        cls.poll_message_set("Select the head mesh (no active object)")
+        return False
+    if obj.type != 'MESH':
+        cls.poll_message_set("The active object '%s' is not a mesh" % obj.name)
+        return False
+    if context.mode != 'OBJECT':
+        cls.poll_message_set("Switch to Object Mode")
+        return False
+    if not native.available():
+        cls.poll_message_set("The native module is missing: see the Face Rig panel")
+        return False
+    if need_rig and not api.is_rigged(obj):
+        cls.poll_message_set("'%s' has no Face Rig yet: run Auto-rig face" % obj.name)
+        return False
+    return True
+
+
+class _Progress:
+    """The window manager's progress indicator (the cursor's counter) over 0..1."""
+
+    def __init__(self, context):
+        self.wm = context.window_manager
+        self.wm.progress_begin(0, 100)
+
+    def __call__(self, fraction):
+        self.wm.progress_update(int(fraction * 100))
+
+    def end(self):
+        self.wm.progress_end()
+
+
+def _run(op, context, work):
+    """work(progress) -> summary; reports the outcome or the failure's reason."""
+    progress = _Progress(context)
+    try:
+        summary = work(progress)
+    except FaceRigError as e:
+        op.report({'ERROR'}, str(e))
+        return {'CANCELLED'}
+    finally:
+        progress.end()
+    notes = summary["notes"]
+    op.report({'INFO'}, "Rigged '%s': %d muscles, %d shape keys in %.0f ms%s" % (
+        summary["object"], summary["muscles"], summary["shape_keys"] + summary["arkit_keys"],
+        summary["timings_ms"]["total"], ("; " + "; ".join(notes)) if notes else ""))
+    return {'FINISHED'}
+
+
 class FACERIG_OT_detect_landmarks(bpy.types.Operator):
     """Find the facial landmarks on the active mesh and mark each with an empty"""
     bl_idname = "facerig.detect_landmarks"
@@ -26,20 +78,7 @@ class FACERIG_OT_detect_landmarks(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        obj = context.active_object
-        if obj is None:
-            cls.poll_message_set("Select the head mesh (no active object)")
-            return False
-        if obj.type != 'MESH':
-            cls.poll_message_set("The active object '%s' is not a mesh" % obj.name)
-            return False
-        if context.mode != 'OBJECT':
-            cls.poll_message_set("Switch to Object Mode")
-            return False
-        if not native.available():
-            cls.poll_message_set("The native module is missing: see the Face Rig panel")
-            return False
-        return True
+        return _head_poll(cls, context)
 
     def execute(self, context):
         obj = context.active_object
@@ -61,7 +100,7 @@ class FACERIG_OT_detect_landmarks(bpy.types.Operator):
             self.report({'ERROR'}, "'%s': no landmark found" % obj.name)
             return {'CANCELLED'}
         markers.write_markers(context.scene, points, source_name=obj.name,
-                              size=_marker_size(points), confidences=confidences)
+                              size=_marker_size(points), confidences=confidences, head=obj)
         missing = sorted(n for n, p in points.items() if p is None)
         self.report({'INFO'}, "Found %d of %d landmarks on '%s'%s" % (
             len(found), len(points), obj.name,
@@ -69,5 +108,63 @@ class FACERIG_OT_detect_landmarks(bpy.types.Operator):
         return {'FINISHED'}
 
 
-classes = (FACERIG_OT_detect_landmarks,)
+class FACERIG_OT_auto_rig(bpy.types.Operator):
+    """Detect the landmarks of the active head mesh and build its muscle, jaw and eyelid rig"""
+    bl_idname = "facerig.auto_rig"
+    bl_label = "Auto-rig face"
+    bl_options = {'REGISTER', 'UNDO'}
+    __annotations__ = preferences.annotations()
+
+    @classmethod
+    def poll(cls, context):
+        return _head_poll(cls, context)
+
+    def invoke(self, context, event):
+        for name, value in preferences.defaults(context).items():
+            if not self.properties.is_property_set(name):
+                setattr(self, name, value)
+        return self.execute(context)
+
+    def execute(self, context):
+        options = {name: getattr(self, name) for name, *_ in preferences.OPTIONS}
+        return _run(self, context, lambda progress: api.auto_rig(
+            context.active_object, scene=context.scene, progress=progress, **options))
+
+
+class FACERIG_OT_rebuild_rig(bpy.types.Operator):
+    """Rebuild the rig from the landmark markers as they are now (after dragging some), without detecting again"""
+    bl_idname = "facerig.rebuild_rig"
+    bl_label = "Rebuild rig"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return _head_poll(cls, context, need_rig=True)
+
+    def execute(self, context):
+        return _run(self, context, lambda progress: api.rebuild(
+            context.active_object, scene=context.scene, progress=progress))
+
+
+class FACERIG_OT_remove_rig(bpy.types.Operator):
+    """Remove the Face Rig and its markers from the active head: the mesh is as it was before"""
+    bl_idname = "facerig.remove_rig"
+    bl_label = "Remove rig"
+    bl_options = {'REGISTER', 'UNDO'}
+
+    @classmethod
+    def poll(cls, context):
+        return _head_poll(cls, context, need_rig=True)
+
+    def execute(self, context):
+        try:
+            api.remove(context.active_object)
+        except FaceRigError as e:
+            self.report({'ERROR'}, str(e))
+            return {'CANCELLED'}
+        self.report({'INFO'}, "Removed the Face Rig from '%s'" % context.active_object.name)
+        return {'FINISHED'}
+
+
+classes = (FACERIG_OT_detect_landmarks, FACERIG_OT_auto_rig, FACERIG_OT_rebuild_rig, FACERIG_OT_remove_rig)
 register, unregister = class_registrar(classes)

@@ -383,6 +383,17 @@ PYBIND11_MODULE(facerig_native, m) {
          "The posed vertices (N,3). contractions: (M,) in muscle_names order; controls: {name: value} as in the\n"
          "presets (a muscle, a muscle without _L/_R for both, 'jaw' in degrees, 'blink', 'blink_L', 'blink_R');\n"
          "jaw: radians (positive opens); blink_L/blink_R: 0 open .. 1 closed. All add up.")
+      .def("pose", [](const FaceRig& r, const std::map<std::string, double>& controls) {
+        const Pose p = pose_of(r, std::nullopt, controls, 0.0, 0.0, 0.0);
+        py::dict out;
+        out["contractions"] = double_array(p.contractions);
+        out["jaw"] = p.jaw;
+        out["blink_L"] = p.blink_L;
+        out["blink_R"] = p.blink_R;
+        return out;
+      }, py::arg("controls"),
+         "What controls {name: value} (the presets' grammar) come to: {'contractions' (M,) in muscle_names order,\n"
+         "'jaw' radians, 'blink_L', 'blink_R'}. Raises InputError for a name that is not a control.")
       .def("eyelid_gap", [](const FaceRig& r, const DoubleArray& positions, const std::string& side) {
         return eyelid_gap(points_of(positions, "positions"), eyelid_side(r, side));
       }, py::arg("positions"), py::arg("side"), "Largest distance between the eye's rims at these positions.")

@@ -1,0 +1,308 @@
+"""Auto-rig face in Blender on the sample head: the operator, what it makes
+(shape keys, drivers, controller, armature, vertex groups, Actions, ARKit
+keys), that it moves the head as the native rig does, rebuild from moved
+markers, remove, re-run, the user's data, bad input, glTF export."""
+import json
+import math
+import os
+import struct
+import tempfile
+import unittest
+from unittest import mock
+
+import bpy
+import numpy as np
+
+import helpers
+from facerig import api, markers, mesh_io, native
+from facerig import rig as rig_build
+
+
+def evaluated_positions(obj):
+    """(N, 3) world-independent (local) positions of the evaluated mesh."""
+    for o in bpy.data.objects:
+        o.update_tag()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    depsgraph.update()
+    evaluated = obj.evaluated_get(depsgraph)
+    mesh = evaluated.to_mesh()
+    co = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
+    mesh.vertices.foreach_get("co", co)
+    evaluated.to_mesh_clear()
+    return co.reshape(-1, 3).astype(np.float64)
+
+
+def set_controls(controller, **values):
+    for name in controller.keys():
+        if isinstance(controller[name], float):
+            controller[name] = 0.0
+    for name, value in values.items():
+        controller[name] = value
+    controller.update_tag()
+
+
+class RiggedSampleHead(unittest.TestCase):
+    """A fresh scene with the sample head imported (and, unless rig=False, rigged)."""
+    rig = True
+
+    def setUp(self):
+        helpers.fresh_scene()
+        self.head = helpers.import_obj(helpers.sample_head()[0])
+        if self.rig:
+            self.summary = api.auto_rig(self.head)
+            self.controller = api.controller(self.head)
+            self.rest, self.triangles, _ = mesh_io.mesh_arrays(self.head, with_uvs=False)
+            self.native = native.get().build_rig(self.rest, self.triangles, api.rig_info(self.head)["detection"])
+            lm = self.native.landmarks
+            self.iod = float(np.linalg.norm(np.subtract(lm["eye_outer_L"]["xyz"], lm["eye_outer_R"]["xyz"])))
+
+    def landmark(self, name):
+        return np.asarray(self.native.landmarks[name]["xyz"])
+
+    def frame(self):
+        return {k: np.asarray(v) for k, v in json.loads(self.native.to_json())["frame"].items()
+                if isinstance(v, list)}
+
+
+class AutoRigTest(RiggedSampleHead):
+    def test_makes_every_part(self):
+        info = api.rig_info(self.head)
+        keys = self.head.data.shape_keys.key_blocks
+        for muscle in self.native.muscle_names:
+            self.assertIn("FaceRig_" + muscle, keys)
+        self.assertGreaterEqual(len(self.native.muscle_names), 30)
+        for side in "LR":
+            for k in range(1, 5):
+                self.assertIn("FaceRig_blink_%s_%d" % (side, k), keys)
+        with open(os.path.join(helpers.ROOT, "native", "data", "arkit.json")) as f:
+            arkit = json.load(f)["presets"]
+        self.assertEqual(len(arkit), 52)
+        for name in arkit:
+            self.assertIn(name, keys)
+        self.assertEqual(self.head.modifiers[0].name, "FaceRig_jaw")
+        self.assertTrue(self.head.modifiers[0].use_deform_preserve_volume)
+        arm = self.head.modifiers[0].object
+        self.assertEqual(arm.type, 'ARMATURE')
+        self.assertIn("FaceRig_jaw", arm.data.bones)
+        self.assertIn("FaceRig_jaw", self.head.vertex_groups)
+        for preset in ("smile", "surprise", "anger", "fear", "sadness", "disgust", "confusion", "blink",
+                       "mouth_open", "viseme_A", "viseme_O", "viseme_MBP"):
+            self.assertIn(preset, self.controller.keys())
+            self.assertIn("FaceRig_%s_%s" % (self.head.name, preset), bpy.data.actions)
+        self.assertEqual(set(info["controls"]["preset"]), set(self.summary["presets"]))
+        self.assertIn("FaceRig_curvature", self.head.data.color_attributes)
+        self.assertEqual(sum(1 for o in bpy.data.objects if o.type == 'CURVE' and o.name.startswith("FaceRig_")), 1)
+
+    def test_drivers_are_simple_expressions(self):
+        drivers = list(self.head.data.shape_keys.animation_data.drivers)
+        drivers += list(self.head.modifiers[0].object.animation_data.drivers)
+        self.assertGreaterEqual(len(drivers), len(self.native.muscle_names) + 8 + 1)
+        for curve in drivers:
+            self.assertTrue(curve.driver.is_valid, curve.data_path)
+            self.assertTrue(curve.driver.is_simple_expression, "%s: %s" % (curve.data_path, curve.driver.expression))
+
+    def test_presets_move_the_head_as_the_native_rig_does(self):
+        for preset, controls in (("smile", None), ("surprise", None), ("mouth_open", None), ("blink", None),
+                                 ("viseme_O", None)):
+            with self.subTest(preset=preset):
+                set_controls(self.controller, **{preset: 1.0})
+                got = evaluated_positions(self.head)
+                expected = self.native.evaluate(self.rest, controls=self.preset_controls(preset))
+                self.assertGreater(np.abs(expected - self.rest).max(), 0.01 * self.iod)
+                self.assertLess(np.linalg.norm(got - expected, axis=1).max(), 0.002 * self.iod)
+
+    def preset_controls(self, name):
+        with open(os.path.join(helpers.ROOT, "native", "data", "presets.json")) as f:
+            return {k: v for k, v in json.load(f)["presets"][name].items() if k != "about"}
+
+    def test_smile_lifts_the_mouth_corners(self):
+        set_controls(self.controller, smile=1.0)
+        moved = evaluated_positions(self.head) - self.rest
+        f = self.frame()
+        for side, outwards in (("L", 1), ("R", -1)):
+            corner = int(np.argmin(np.linalg.norm(self.rest - self.landmark("mouth_corner_" + side), axis=1)))
+            self.assertGreater(moved[corner] @ f["up"], 0.03 * self.iod)
+            self.assertGreater(outwards * (moved[corner] @ f["left"]), 0.0)
+
+    def test_rotating_the_jaw_bone_moves_the_chin_not_the_forehead(self):
+        arm = self.head.modifiers[0].object
+        arm.pose.bones["FaceRig_jaw"].rotation_euler[1] = math.radians(15)
+        moved = np.linalg.norm(evaluated_positions(self.head) - self.rest, axis=1)
+        f = self.frame()
+        up = f["up"]
+        chin = self.rest @ up < (self.landmark("mouth_corner_L") @ up) - 0.3 * self.iod
+        forehead = self.rest @ up > (self.landmark("eye_outer_L") @ up) + 0.3 * self.iod
+        front = self.rest @ f["front"] > self.landmark("mouth_corner_L") @ f["front"] - 0.2 * self.iod
+        self.assertGreater(moved[chin & front].max(), 0.1 * self.iod)
+        self.assertLess(moved[forehead].max(), 1e-6 * self.iod)
+        expected = self.native.evaluate(self.rest, jaw=math.radians(15))
+        lowered = (evaluated_positions(self.head) - self.rest)[chin & front] @ up
+        self.assertLess(lowered.mean(), 0.0)
+        self.assertLess(np.linalg.norm(evaluated_positions(self.head) - expected, axis=1).max(), 0.002 * self.iod)
+
+    def test_blink_closes_each_eye(self):
+        for side in "LR":
+            set_controls(self.controller, **{"blink_" + side: 1.0})
+            gap = self.native.eyelid_gap(evaluated_positions(self.head), side)
+            self.assertLessEqual(gap, 0.01 * self.iod, side)
+            set_controls(self.controller, **{"blink_" + side: 0.5})
+            half = self.native.evaluate(self.rest, **{"blink_" + side: 0.5})
+            self.assertLess(np.linalg.norm(evaluated_positions(self.head) - half, axis=1).max(), 0.002 * self.iod)
+
+    def test_rerun_replaces_only_its_own(self):
+        before = (helpers.data_names(), [k.name for k in self.head.data.shape_keys.key_blocks],
+                  [g.name for g in self.head.vertex_groups], [m.name for m in self.head.modifiers])
+        again = api.auto_rig(self.head)
+        after = (helpers.data_names(), [k.name for k in self.head.data.shape_keys.key_blocks],
+                 [g.name for g in self.head.vertex_groups], [m.name for m in self.head.modifiers])
+        self.assertEqual(before, after)
+        self.assertEqual(again["shape_keys"], self.summary["shape_keys"])
+
+    def test_rebuild_follows_a_moved_marker(self):
+        marker = markers.markers(head=self.head)["mouth_corner_L"]
+        lift = self.frame()["up"] * 0.05 * self.iod
+        world = np.array(self.head.matrix_world)
+        marker.location = marker.location + __import__("mathutils").Vector(world[:3, :3] @ lift)
+        bpy.context.view_layer.update()
+        names_before = helpers.data_names()
+        api.rebuild(self.head)
+        moved = np.asarray(api.rig_info(self.head)["detection"]["landmarks"]["mouth_corner_L"]["xyz"])
+        self.assertLess(np.linalg.norm(moved - (self.landmark("mouth_corner_L") + lift)), 1e-4 * self.iod)
+        self.assertEqual(helpers.data_names(), names_before)
+        self.assertIs(markers.markers(head=self.head)["mouth_corner_L"], marker)
+
+    def test_panels_show_the_sliders(self):
+        from facerig import panels
+        drawn = {}
+        for cls in (panels.FACERIG_PT_main, panels.FACERIG_PT_expressions, panels.FACERIG_PT_muscles):
+            self.assertTrue(cls.poll(bpy.context) if hasattr(cls, "poll") else True, cls.__name__)
+            stand_in = type("PanelStandIn", (), {})()
+            stand_in.layout = helpers.RecordingLayout()
+            cls.draw(stand_in, bpy.context)
+            drawn[cls.__name__] = stand_in.layout
+        self.assertIn('["smile"]', drawn["FACERIG_PT_expressions"].props)
+        self.assertIn('["jaw"]', drawn["FACERIG_PT_expressions"].props)
+        self.assertIn('["viseme_O"]', drawn["FACERIG_PT_expressions"].props)
+        self.assertIn('["zygomatic_major_L"]', drawn["FACERIG_PT_muscles"].props)
+
+    def test_actions_animate_their_preset(self):
+        action = bpy.data.actions["FaceRig_%s_smile" % self.head.name]
+        self.assertTrue(action.use_fake_user)
+        curve = action.fcurves[0]
+        self.assertEqual(curve.data_path, '["smile"]')
+        self.assertAlmostEqual(curve.evaluate(20), 1.0)
+        self.assertAlmostEqual(curve.evaluate(1), 0.0)
+
+    def test_gltf_export_keeps_named_morph_targets(self):
+        path = os.path.join(tempfile.mkdtemp(prefix="facerig_gltf_"), "head.glb")
+        bpy.ops.object.select_all(action='DESELECT')
+        self.head.select_set(True)
+        bpy.ops.export_scene.gltf(filepath=path, export_format='GLB', use_selection=True,
+                                  export_morph=True, export_skins=True, export_animations=False)
+        with open(path, "rb") as f:
+            data = f.read()
+        length, = struct.unpack_from("<I", data, 12)
+        doc = json.loads(data[20:20 + length])
+        names = [n for m in doc["meshes"] for n in m.get("extras", {}).get("targetNames", [])]
+        self.assertIn("FaceRig_zygomatic_major_L", names)
+        self.assertIn("jawOpen", names)
+        self.assertIn("eyeBlinkLeft", names)
+
+
+class UserDataTest(RiggedSampleHead):
+    rig = False
+
+    def add_user_data(self):
+        head = self.head
+        head.shape_key_add(name="Basis", from_mix=False)
+        mine = head.shape_key_add(name="MyKey", from_mix=False)
+        co = np.empty(len(mine.data) * 3, dtype=np.float32)
+        mine.data.foreach_get("co", co)
+        mine.data.foreach_set("co", co + 0.01)
+        mine.value = 0.25
+        mine.driver_add("value").driver.expression = "0.25"
+        group = head.vertex_groups.new(name="MyGroup")
+        group.add(list(range(0, len(head.data.vertices), 7)), 0.4, 'REPLACE')
+        head.modifiers.new("MySubsurf", 'SUBSURF')
+        head["my_prop"] = 3.5
+        head.data["my_mesh_prop"] = "keep"
+        head.data.color_attributes.new("MyColours", 'BYTE_COLOR', 'CORNER')
+        head.active_shape_key_index = 1
+
+    def test_rig_rebuild_remove_keep_the_users_data(self):
+        self.add_user_data()
+        before, names = helpers.head_snapshot(self.head), helpers.data_names()
+        api.auto_rig(self.head)
+        self.assertEqual(self.head.data.shape_keys.key_blocks["MyKey"].value, 0.25)
+        self.assertIn("MyGroup", self.head.vertex_groups)
+        self.assertEqual(self.head.modifiers[-1].name, "MySubsurf")
+        self.assertEqual(self.head["my_prop"], 3.5)
+        api.rebuild(self.head)
+        api.auto_rig(self.head)
+        api.remove(self.head)
+        self.assertEqual(helpers.head_snapshot(self.head), before)
+        self.assertEqual(helpers.data_names(), names)
+
+    def test_remove_on_a_head_without_shape_keys_leaves_none(self):
+        before, names = helpers.head_snapshot(self.head), helpers.data_names()
+        self.assertIsNone(self.head.data.shape_keys)
+        bpy.ops.facerig.auto_rig()
+        self.assertIsNotNone(self.head.data.shape_keys)
+        self.assertEqual(bpy.ops.facerig.remove_rig(), {'FINISHED'})
+        self.assertIsNone(self.head.data.shape_keys)
+        self.assertEqual(helpers.head_snapshot(self.head), before)
+        self.assertEqual(helpers.data_names(), names)
+
+    def test_a_failure_half_way_leaves_the_scene_as_it_was(self):
+        self.add_user_data()
+        before, names = helpers.head_snapshot(self.head), helpers.data_names()
+        with mock.patch.object(rig_build.armature, "make", side_effect=RuntimeError("injected")):
+            with self.assertRaises(RuntimeError):
+                api.auto_rig(self.head)
+        self.assertEqual(helpers.head_snapshot(self.head), before)
+        self.assertEqual(helpers.data_names(), names)
+
+
+class BadInputTest(unittest.TestCase):
+    def setUp(self):
+        helpers.fresh_scene()
+
+    def run_on(self, obj):
+        bpy.context.view_layer.objects.active = obj
+        names = helpers.data_names()
+        with self.assertRaises(RuntimeError) as reported:   # an operator's ERROR report, in background mode
+            bpy.ops.facerig.auto_rig()
+        self.assertIn(obj.name, str(reported.exception))
+        self.assertEqual(helpers.data_names(), names)
+        self.assertIsNone(obj.data.shape_keys)
+        with self.assertRaises(api.FaceRigError) as caught:
+            api.auto_rig(obj)
+        return str(caught.exception)
+
+    def test_a_cube_is_not_a_face(self):
+        bpy.ops.mesh.primitive_cube_add()
+        message = self.run_on(bpy.context.active_object)
+        self.assertIn("Cube", message)
+
+    def test_an_empty_mesh(self):
+        obj = bpy.data.objects.new("Empty mesh", bpy.data.meshes.new("Empty mesh"))
+        bpy.context.scene.collection.objects.link(obj)
+        self.assertIn("empty", self.run_on(obj))
+
+    def test_a_shared_mesh(self):
+        helpers.fresh_scene()
+        head = helpers.import_obj(helpers.sample_head()[0])
+        twin = head.copy()
+        bpy.context.scene.collection.objects.link(twin)
+        with self.assertRaises(api.FaceRigError) as caught:
+            api.auto_rig(head)
+        self.assertIn("Make Single User", str(caught.exception))
+
+    def test_unknown_option(self):
+        bpy.ops.mesh.primitive_cube_add()
+        with self.assertRaises(api.FaceRigError):
+            api.auto_rig(bpy.context.active_object, arkit=True)
+
+
+if __name__ == "__main__":
+    unittest.main()
