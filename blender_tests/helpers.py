@@ -50,6 +50,9 @@ def sample_head():
     Skips the calling test when scripts/make_sample_head.py is missing or fails.
     """
     global _sample_dir, _sample_error
+    given = os.environ.get("FACERIG_SAMPLE_DIR")   # a parent test process made it already
+    if _sample_dir is None and given and os.path.isfile(os.path.join(given, "sample_head.obj")):
+        _sample_dir = given
     if _sample_dir is None and _sample_error is None:
         if not os.path.isfile(MAKE_SAMPLE_HEAD):
             _sample_error = "scripts/make_sample_head.py does not exist yet: sample head tests skipped"

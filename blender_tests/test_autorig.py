@@ -209,6 +209,45 @@ class AutoRigTest(RiggedSampleHead):
         self.assertIn("eyeBlinkLeft", names)
 
 
+class TransformedHeadTest(RiggedSampleHead):
+    """The rig lives in the head's own space, whatever its object transform."""
+    rig = False
+
+    def rig_and_compare(self):
+        summary = api.auto_rig(self.head)
+        self.rest, triangles, _ = mesh_io.mesh_arrays(self.head, with_uvs=False)
+        detection = api.rig_info(self.head)["detection"]
+        rig = native.get().build_rig(self.rest, triangles, detection)
+        lm = rig.landmarks
+        iod = float(np.linalg.norm(np.subtract(lm["eye_outer_L"]["xyz"], lm["eye_outer_R"]["xyz"])))
+        world = mesh_io.world_matrix(self.head)
+        for name, placed in markers.read_markers(head=self.head).items():
+            expected = mesh_io.transform_points(world, lm[name]["xyz"])[0]
+            self.assertLess(np.linalg.norm(np.array(placed) - expected),
+                            1e-4 * iod * np.abs(world[:3, :3]).max(), name)
+        set_controls(api.controller(self.head), smile=1.0, jaw=10.0)
+        expected = rig.evaluate(self.rest, controls={"zygomatic_major": 1.0, "zygomatic_minor": 0.3, "risorius": 0.3,
+                                                     "orbicularis_oculi": 0.3, "jaw": 10.0})
+        self.assertLess(np.linalg.norm(evaluated_positions(self.head) - expected, axis=1).max(), 0.002 * iod)
+        return detection["frame"]["up"], summary["axes_from"]
+
+    def test_a_lying_scaled_head_finds_its_own_axes(self):
+        # The importer keeps the OBJ's +Y up in the mesh and stands it up with
+        # the object's rotation; without it the head lies face up in the world.
+        self.head.location = (5.0, 2.0, -1.0)
+        self.head.rotation_euler = (0.0, 0.0, math.radians(30))
+        self.head.scale = (0.01, 0.01, 0.01)
+        up, axes_from = self.rig_and_compare()
+        self.assertEqual(axes_from, "detected")   # Blender's up is no hint for a head lying down
+        self.assertLess(api._angle(up, (0, 1, 0)), 15)
+
+    def test_an_upright_head_uses_blenders_axes(self):
+        self.head.location = (0.0, 3.0, 0.0)
+        up, axes_from = self.rig_and_compare()
+        self.assertEqual(axes_from, "hint")
+        self.assertLess(api._angle(up, (0, 1, 0)), 1e-3)   # local +Y is world +Z
+
+
 class UserDataTest(RiggedSampleHead):
     rig = False
 
@@ -306,3 +345,32 @@ class BadInputTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class BatchTest(unittest.TestCase):
+    """scripts/autorig.py, the TD's batch: one bad head does not stop the others."""
+
+    def test_rigs_the_good_heads_and_reports_the_bad(self):
+        import subprocess
+        out = tempfile.mkdtemp(prefix="facerig_batch_")
+        triangle = os.path.join(out, "triangle.obj")
+        with open(triangle, "w") as f:
+            f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+        heads = [helpers.sample_head()[0], triangle, os.path.join(out, "missing.obj")]
+        proc = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python",
+                               os.path.join(helpers.ROOT, "scripts", "autorig.py"), "--"] + heads +
+                              ["-o", os.path.join(out, "rigged"), "--glb", "--blink-steps", "2"],
+                              stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                              text=True, timeout=300)
+        lines = [l for l in proc.stdout.splitlines() if l.startswith("autorig: ")]
+        self.assertEqual(proc.returncode, 1, proc.stdout[-3000:])
+        self.assertEqual(len(lines), 4, lines)
+        self.assertTrue(lines[0].startswith("autorig: ok"), lines[0])
+        self.assertIn("too small to be a head", lines[1])
+        self.assertIn("no such file", lines[2])
+        self.assertEqual(lines[3], "autorig: 1 rigged, 2 failed")
+        blend = os.path.join(out, "rigged", "sample_head.blend")
+        self.assertTrue(os.path.isfile(os.path.join(out, "rigged", "sample_head.glb")))
+        with bpy.data.libraries.load(blend) as (data_from, _):
+            self.assertIn("FaceRig_sample_head_controls", data_from.objects)
+            self.assertIn("FaceRig_sample_head_smile", data_from.actions)

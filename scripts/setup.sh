@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs, only when some are missing.
 # Fast no-op when everything is present. Run as root (or with sudo available).
+# xvfb: Blender's undo needs a window, so the undo test runs Blender on a
+# virtual display.
 set -euo pipefail
 
 PACKAGES=(
   blender python3-numpy python3.11-dev
   cmake g++ pybind11-dev libeigen3-dev libopenmesh-dev nlohmann-json3-dev
   libstb-dev libgtest-dev libbenchmark-dev
+  xvfb xauth
 )
 
 missing=()

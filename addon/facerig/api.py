@@ -198,7 +198,8 @@ def _stored_detection(detection):
     """What a rebuild needs of a detection: the landmark positions and the head frame."""
     return {"landmarks": {n: (None if lm is None else {"xyz": list(lm["xyz"])})
                           for n, lm in detection["landmarks"].items()},
-            "frame": {k: detection["frame"][k] for k in ("left", "up", "front", "nose_tip", "width")}}
+            "frame": {k: detection["frame"][k] for k in ("left", "up", "front", "nose_tip", "width", "up_from")
+                      if k in detection["frame"]}}
 
 
 def _mark(obj, scene, landmarks):
@@ -237,6 +238,7 @@ def _summary(obj, native_rig, made, timings):
     return {"object": obj.name, "muscles": len(made["muscles"]), "shape_keys": len(made["shape_keys"]),
             "arkit_keys": len(made["arkit_keys"]), "presets": made["controls"].get("preset", []),
             "controller": controller(obj).name, "notes": made["notes"],
+            "axes_from": made["detection"]["frame"].get("up_from"),
             "landmarks": {n: lm for n, lm in native_rig.landmarks.items()}, "timings_ms": timings}
 
 
@@ -264,10 +266,12 @@ def auto_rig(obj, scene=None, progress=None, **options):
     FaceRig_<head>_<preset>; landmark markers in "FaceRig Landmarks".
     progress: optional callable(fraction 0..1). Returns a summary dict
     {"object", "muscles", "shape_keys", "arkit_keys", "presets", "controller",
-    "notes", "landmarks", "timings_ms"}.
+    "notes", "axes_from" ("hint": Blender's or the given axes, "detected"),
+    "landmarks", "timings_ms"}.
     """
     o = _options(options)
     _check_head(obj)
+    bpy.context.view_layer.update()   # a transform just set by a script is not in matrix_world yet
     scene = scene or bpy.context.scene
     progress = progress or (lambda f: None)
     timings = {}

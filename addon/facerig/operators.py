@@ -65,7 +65,7 @@ def _run(op, context, work):
         progress.end()
     notes = summary["notes"]
     op.report({'INFO'}, "Rigged '%s': %d muscles, %d shape keys in %.0f ms%s" % (
-        summary["object"], summary["muscles"], summary["shape_keys"] + summary["arkit_keys"],
+        summary["object"], summary["muscles"], summary["shape_keys"],
         summary["timings_ms"]["total"], ("; " + "; ".join(notes)) if notes else ""))
     return {'FINISHED'}
 

@@ -84,6 +84,10 @@ def _write(head, native_rig, rest, presets, arkit, options, scene, made, progres
     made["controls"] = controller.property_groups(properties)
     control = controller.make(head, collection, properties, PREFIX + head.name + "_controls", size * 0.15)
     control.location = np.asarray(frame["nose_tip"]) + np.asarray(frame["left"]) * size * 0.9
+    # The armature first: making bones takes Edit Mode, and every bpy.ops call
+    # re-evaluates the scene, which is cheap while the head has no keys yet.
+    armature.make(head, collection, native_rig.jaw, native_rig.followers, frame["up"], size,
+                  PREFIX + head.name + "_rig", terms.get("jaw", []), control, made)
     keys = _Keys(head, native_rig, rest, made["shape_keys"])
     notes = made["notes"]
     progress(0.1)
@@ -115,10 +119,6 @@ def _write(head, native_rig, rest, presets, arkit, options, scene, made, progres
             notes.append("ARKit key '%s' is named '%s': the mesh already has a key of that name"
                          % (name, made["arkit_keys"][-1]))
     progress(0.7)
-
-    armature.make(head, collection, native_rig.jaw, native_rig.followers, frame["up"], size,
-                  PREFIX + head.name + "_rig", terms.get("jaw", []), control, made)
-    progress(0.8)
 
     if options.get("preset_actions", True):
         made["actions"] = actions.make(head, [p.name for p in properties if p.group == "preset"],

@@ -11,6 +11,7 @@ def remember_state(head):
     """What adding keys changes: whether there were keys, and which was active."""
     key = head.data.shape_keys
     return {"had_shape_keys": key is not None and len(key.key_blocks) > 0,
+            "had_key_animation": key is not None and key.animation_data is not None,
             "active_shape_key_index": head.active_shape_key_index}
 
 
@@ -38,6 +39,10 @@ def remove(head, names, state):
     key = head.data.shape_keys
     if key is not None and not state.get("had_shape_keys", True) and len(key.key_blocks) <= 1:
         head.shape_key_clear()
+    key = head.data.shape_keys
+    anim = key.animation_data if key is not None else None
+    if anim is not None and not state.get("had_key_animation", True) and not anim.drivers and anim.action is None:
+        key.animation_data_clear()   # the drivers made it; an empty one would stay behind
     if head.data.shape_keys is not None:
         head.active_shape_key_index = min(state.get("active_shape_key_index", 0),
                                           len(head.data.shape_keys.key_blocks) - 1)
