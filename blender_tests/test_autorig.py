@@ -209,6 +209,33 @@ class AutoRigTest(RiggedSampleHead):
         self.assertIn("eyeBlinkLeft", names)
 
 
+class SharedHeadTest(unittest.TestCase):
+    """The ICT head (eyeballs, teeth, gums, tongue and lashes as parts of one
+    mesh): the Blender rig moves it as the native rig does, teeth and all,
+    and its blink closes the eyes."""
+
+    def test_ict_neutral(self):
+        helpers.fresh_scene()
+        head = helpers.import_obj(helpers.shared_path("data", "ict_facekit", "neutral.obj"))
+        api.auto_rig(head)
+        rest, triangles, _ = mesh_io.mesh_arrays(head, with_uvs=False)
+        rig = native.get().build_rig(rest, triangles, api.rig_info(head)["detection"])
+        lm = rig.landmarks
+        iod = float(np.linalg.norm(np.subtract(lm["eye_outer_L"]["xyz"], lm["eye_outer_R"]["xyz"])))
+        controller = api.controller(head)
+        for preset, controls in (("mouth_open", {"jaw": 15}), ("blink", {"blink": 1.0}),
+                                 ("smile", {"zygomatic_major": 1.0, "zygomatic_minor": 0.3, "risorius": 0.3,
+                                            "orbicularis_oculi": 0.3})):
+            with self.subTest(preset=preset):
+                set_controls(controller, **{preset: 1.0})
+                got = evaluated_positions(head)
+                expected = rig.evaluate(rest, controls=controls)
+                self.assertLess(np.linalg.norm(got - expected, axis=1).max(), 0.002 * iod)
+                if preset == "blink":
+                    for side in "LR":
+                        self.assertLessEqual(rig.eyelid_gap(got, side), 0.01 * iod, side)
+
+
 class TransformedHeadTest(RiggedSampleHead):
     """The rig lives in the head's own space, whatever its object transform."""
     rig = False
@@ -291,6 +318,19 @@ class UserDataTest(RiggedSampleHead):
         self.assertIsNone(self.head.data.shape_keys)
         self.assertEqual(helpers.head_snapshot(self.head), before)
         self.assertEqual(helpers.data_names(), names)
+
+    def test_two_heads_keep_their_own_rigs(self):
+        other = helpers.import_obj(helpers.sample_head()[0])
+        other.location.x += 30.0
+        api.auto_rig(self.head)
+        names = helpers.data_names()
+        api.auto_rig(other)
+        self.assertEqual(len(markers.markers(head=self.head)), len(markers.markers(head=other)))
+        api.remove(other)
+        self.assertEqual(helpers.data_names(), names)
+        self.assertTrue(api.is_rigged(self.head))
+        self.assertGreater(len(markers.markers(head=self.head)), 10)
+        api.rebuild(self.head)
 
     def test_a_failure_half_way_leaves_the_scene_as_it_was(self):
         self.add_user_data()
