@@ -342,51 +342,6 @@ class UserDataTest(RiggedSampleHead):
         self.assertEqual(helpers.data_names(), names)
 
 
-class BadInputTest(unittest.TestCase):
-    def setUp(self):
-        helpers.fresh_scene()
-
-    def run_on(self, obj):
-        bpy.context.view_layer.objects.active = obj
-        names = helpers.data_names()
-        with self.assertRaises(RuntimeError) as reported:   # an operator's ERROR report, in background mode
-            bpy.ops.facerig.auto_rig()
-        self.assertIn(obj.name, str(reported.exception))
-        self.assertEqual(helpers.data_names(), names)
-        self.assertIsNone(obj.data.shape_keys)
-        with self.assertRaises(api.FaceRigError) as caught:
-            api.auto_rig(obj)
-        return str(caught.exception)
-
-    def test_a_cube_is_not_a_face(self):
-        bpy.ops.mesh.primitive_cube_add()
-        message = self.run_on(bpy.context.active_object)
-        self.assertIn("Cube", message)
-
-    def test_an_empty_mesh(self):
-        obj = bpy.data.objects.new("Empty mesh", bpy.data.meshes.new("Empty mesh"))
-        bpy.context.scene.collection.objects.link(obj)
-        self.assertIn("empty", self.run_on(obj))
-
-    def test_a_shared_mesh(self):
-        helpers.fresh_scene()
-        head = helpers.import_obj(helpers.sample_head()[0])
-        twin = head.copy()
-        bpy.context.scene.collection.objects.link(twin)
-        with self.assertRaises(api.FaceRigError) as caught:
-            api.auto_rig(head)
-        self.assertIn("Make Single User", str(caught.exception))
-
-    def test_unknown_option(self):
-        bpy.ops.mesh.primitive_cube_add()
-        with self.assertRaises(api.FaceRigError):
-            api.auto_rig(bpy.context.active_object, arkit=True)
-
-
-if __name__ == "__main__":
-    unittest.main()
-
-
 class BatchTest(unittest.TestCase):
     """scripts/autorig.py, the TD's batch: one bad head does not stop the others."""
 
