@@ -202,17 +202,6 @@ def _stored_detection(detection):
                       if k in detection["frame"]}}
 
 
-def _mark(obj, scene, landmarks):
-    m = mesh_io.world_matrix(obj)
-    points = {n: (None if lm is None else tuple(mesh_io.transform_points(m, lm["xyz"])[0]))
-              for n, lm in landmarks.items()}
-    found = [p for p in points.values() if p is not None]
-    spread = np.ptp(np.array(found), axis=0).max() if len(found) > 1 else 1.0
-    made = markers.write_markers(scene, points, source_name=obj.name, size=max(spread * 0.02, 1e-6), head=obj)
-    for name, empty in made.items():
-        empty["facerig_how"] = landmarks[name].get("how", "detected")
-
-
 def _build(obj, o, detection, scene, progress, timings):
     module = native.get()
     rest, triangles, _ = mesh_io.mesh_arrays(obj, with_uvs=False)
@@ -283,7 +272,7 @@ def auto_rig(obj, scene=None, progress=None, **options):
 
     def work():
         native_rig, made = _build(obj, o, detection, scene, progress, timings)
-        _mark(obj, scene, native_rig.landmarks)
+        markers.mark_landmarks(scene, obj, native_rig.landmarks)
         return native_rig, made
     native_rig, made = _undoable(obj, work)
     timings["total"] = (time.perf_counter() - t0) * 1000

@@ -8,6 +8,7 @@ objects and other heads' markers stay untouched. An artist drags a wrong
 marker and "Rebuild rig" reads them back (`read_markers`).
 """
 import bpy
+import numpy as np
 from mathutils import Vector
 
 COLLECTION_NAME = "FaceRig Landmarks"
@@ -96,3 +97,29 @@ def read_markers(collection=None, head=None):
     """{landmark: world position (x, y, z)} from the markers, for rebuilding after edits."""
     bpy.context.view_layer.update()   # a marker just made or moved has a stale matrix_world
     return {name: tuple(obj.matrix_world.translation) for name, obj in markers(collection, head).items()}
+
+
+def _display_size(points):
+    """4 % of the outer eye corners' distance (else of the points' spread)."""
+    a, b = points.get("eye_outer_L"), points.get("eye_outer_R")
+    if a is not None and b is not None:
+        d = float(np.linalg.norm(np.subtract(a, b)))
+    else:
+        found = np.array([p for p in points.values() if p is not None])
+        d = float(np.ptp(found, axis=0).max()) / 3.0 if len(found) > 1 else 1.0
+    return max(d * 0.04, 1e-6)
+
+
+def mark_landmarks(scene, head, landmarks):
+    """Replaces head's markers by landmarks {name: {"xyz" (head's local space),
+    optional "confidence", "how"} or None}; returns {landmark: empty}."""
+    m = np.array(head.matrix_world, dtype=np.float64).reshape(4, 4)
+    points = {n: (None if lm is None else tuple(m[:3, :3] @ np.asarray(lm["xyz"], dtype=np.float64) + m[:3, 3]))
+              for n, lm in landmarks.items()}
+    confidences = {n: lm["confidence"] for n, lm in landmarks.items() if lm and lm.get("confidence") is not None}
+    made = write_markers(scene, points, source_name=head.name, size=_display_size(points),
+                         confidences=confidences, head=head)
+    for name, empty in made.items():
+        if landmarks[name].get("how"):
+            empty["facerig_how"] = landmarks[name]["how"]
+    return made

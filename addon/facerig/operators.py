@@ -1,21 +1,9 @@
 """Operators: thin over api.py."""
 import bpy
-import numpy as np
 
-from . import api, markers, mesh_io, native, preferences
+from . import api, markers, native, preferences
 from .errors import FaceRigError
 from .registration import class_registrar
-
-
-def _marker_size(world_points):
-    """A display size for the markers: 4 % of the eye-corner distance (or of the spread)."""
-    a, b = world_points.get("eye_outer_L"), world_points.get("eye_outer_R")
-    if a is not None and b is not None:
-        d = float(np.linalg.norm(np.subtract(a, b)))
-    else:
-        pts = np.array([p for p in world_points.values() if p is not None])
-        d = float(np.linalg.norm(pts.max(0) - pts.min(0))) / 3.0 if len(pts) > 1 else 1.0
-    return max(d * 0.04, 1e-6)
 
 
 def _head_poll(cls, context, need_rig=False):
@@ -37,6 +25,16 @@ def _head_poll(cls, context, need_rig=False):
         cls.poll_message_set("'%s' has no Face Rig yet: run Auto-rig face" % obj.name)
         return False
     return True
+
+
+class _HeadOperator:
+    """What the operators on the active head share: undoable, and a poll that says why not."""
+    bl_options = {'REGISTER', 'UNDO'}
+    needs_rig = False
+
+    @classmethod
+    def poll(cls, context):
+        return _head_poll(cls, context, need_rig=cls.needs_rig)
 
 
 class _Progress:
@@ -70,15 +68,10 @@ def _run(op, context, work):
     return {'FINISHED'}
 
 
-class FACERIG_OT_detect_landmarks(bpy.types.Operator):
+class FACERIG_OT_detect_landmarks(_HeadOperator, bpy.types.Operator):
     """Find the facial landmarks on the active mesh and mark each with an empty"""
     bl_idname = "facerig.detect_landmarks"
     bl_label = "Detect landmarks"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return _head_poll(cls, context)
 
     def execute(self, context):
         obj = context.active_object
@@ -87,37 +80,23 @@ class FACERIG_OT_detect_landmarks(bpy.types.Operator):
         except FaceRigError as e:
             self.report({'ERROR'}, str(e))
             return {'CANCELLED'}
-        m = mesh_io.world_matrix(obj)
-        points, confidences = {}, {}
-        for name, lm in result["landmarks"].items():
-            if lm is None:
-                points[name] = None
-                continue
-            points[name] = tuple(mesh_io.transform_points(m, lm["xyz"])[0])
-            confidences[name] = lm.get("confidence")
-        found = [n for n, p in points.items() if p is not None]
-        if not found:
+        points = result["landmarks"]
+        missing = sorted(n for n, p in points.items() if p is None)
+        if len(missing) == len(points):
             self.report({'ERROR'}, "'%s': no landmark found" % obj.name)
             return {'CANCELLED'}
-        markers.write_markers(context.scene, points, source_name=obj.name,
-                              size=_marker_size(points), confidences=confidences, head=obj)
-        missing = sorted(n for n, p in points.items() if p is None)
+        markers.mark_landmarks(context.scene, obj, points)
         self.report({'INFO'}, "Found %d of %d landmarks on '%s'%s" % (
-            len(found), len(points), obj.name,
+            len(points) - len(missing), len(points), obj.name,
             ("; not found: " + ", ".join(missing)) if missing else ""))
         return {'FINISHED'}
 
 
-class FACERIG_OT_auto_rig(bpy.types.Operator):
+class FACERIG_OT_auto_rig(_HeadOperator, bpy.types.Operator):
     """Detect the landmarks of the active head mesh and build its muscle, jaw and eyelid rig"""
     bl_idname = "facerig.auto_rig"
     bl_label = "Auto-rig face"
-    bl_options = {'REGISTER', 'UNDO'}
     __annotations__ = preferences.annotations()
-
-    @classmethod
-    def poll(cls, context):
-        return _head_poll(cls, context)
 
     def invoke(self, context, event):
         for name, value in preferences.defaults(context).items():
@@ -131,30 +110,22 @@ class FACERIG_OT_auto_rig(bpy.types.Operator):
             context.active_object, scene=context.scene, progress=progress, **options))
 
 
-class FACERIG_OT_rebuild_rig(bpy.types.Operator):
+class FACERIG_OT_rebuild_rig(_HeadOperator, bpy.types.Operator):
     """Rebuild the rig from the landmark markers as they are now (after dragging some), without detecting again"""
     bl_idname = "facerig.rebuild_rig"
     bl_label = "Rebuild rig"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return _head_poll(cls, context, need_rig=True)
+    needs_rig = True
 
     def execute(self, context):
         return _run(self, context, lambda progress: api.rebuild(
             context.active_object, scene=context.scene, progress=progress))
 
 
-class FACERIG_OT_remove_rig(bpy.types.Operator):
+class FACERIG_OT_remove_rig(_HeadOperator, bpy.types.Operator):
     """Remove the Face Rig and its markers from the active head: the mesh is as it was before"""
     bl_idname = "facerig.remove_rig"
     bl_label = "Remove rig"
-    bl_options = {'REGISTER', 'UNDO'}
-
-    @classmethod
-    def poll(cls, context):
-        return _head_poll(cls, context, need_rig=True)
+    needs_rig = True
 
     def execute(self, context):
         try:
