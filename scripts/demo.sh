@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The demo: builds (installing what is missing), generates the sample head,
 # detects its landmarks with the CLI, scores them against the sample's
-# reference and renders a picture of both, then rigs it, checks what each
-# expression does and renders a grid of the expressions.
+# reference and renders a picture of both, then rigs it with the CLI and
+# checks what each expression does, and rigs it in Blender with the add-on
+# (scripts/rig_demo.py): the .blend, the .glb and a rendered grid of the
+# expressions posed through the Blender rig.
 #
 #   ./scripts/demo.sh            outputs in out/demo/
 #
@@ -62,14 +64,16 @@ echo "demo: what each expression does (scripts/rig_checks.py)"
 "$SYSTEM_PYTHON" scripts/rig_checks.py "$OUT/sample_head.obj" || true
 
 echo
-echo "demo: rendering $OUT/expressions.png (Blender, Cycles)"
-"$BLENDER" -b --factory-startup --python-exit-code 1 --python scripts/render_expressions.py -- \
-  "$OUT/sample_head.obj" "$OUT/expressions.png" --rig "$OUT/rig.json" --work-dir "$OUT/poses" \
-  </dev/null >"$OUT/render_expressions.log" 2>&1 || {
-    tail -n 30 "$OUT/render_expressions.log" >&2
-    echo "demo: rendering the expressions failed (full log: $OUT/render_expressions.log)" >&2
+echo "demo: rigging the head in Blender (facerig.api.auto_rig), exporting it and rendering"
+echo "      $OUT/expressions.png through the Blender rig (scripts/rig_demo.py; Cycles, takes a minute)"
+FACERIG_NATIVE_DIR="$BUILD_DIR/python" \
+  "$BLENDER" -b --factory-startup --python-exit-code 1 --python scripts/rig_demo.py -- \
+  "$OUT/sample_head.obj" "$OUT" </dev/null >"$OUT/rig_demo.log" 2>&1 || {
+    tail -n 30 "$OUT/rig_demo.log" >&2
+    echo "demo: the Blender rig demo failed (full log: $OUT/rig_demo.log)" >&2
     exit 1
   }
+grep '^rig_demo:' "$OUT/rig_demo.log" | grep -v ' rendered in ' || true
 
 echo
 echo "demo: outputs in $ROOT/$OUT/"
@@ -80,4 +84,6 @@ echo "  landmarks.json                                the detected landmarks"
 echo "  landmarks.png                                 the render: detected (spheres), reference (white cubes)"
 echo "  rig.json                                      the rig: muscles, jaw, eyelids (facerig rig)"
 echo "  smile.obj                                     the head posed with the smile preset (facerig pose)"
-echo "  expressions.png                               a grid of the expression presets"
+echo "  sample_head_rig.blend                         the head rigged in Blender: controller, jaw armature, shape keys, camera, lights"
+echo "  sample_head_rig.glb                           the rigged head as glTF: shape keys as morph targets, the jaw as a skin"
+echo "  expressions.png                               a grid of expressions posed through the Blender rig's controller"

@@ -480,10 +480,11 @@ def draw_label(strip, title, about, size):
 
 def compose_grid(tiles, titles, abouts, columns, heading):
     """Cells (render under its label strip) in rows of `columns`, a heading
-    line on top. Returns the sheet (H, W, 3), top row first."""
-    size = tiles[0].shape[0]
+    line on top. Returns the sheet (H, W, 3), top row first. Cells may be
+    taller or wider than square; the labels fit the cell's width."""
+    tile_h, size = tiles[0].shape[:2]
     _, _, strip_h = label_layout(size)
-    cell_h = strip_h + size
+    cell_h = strip_h + tile_h
     columns = min(columns, len(tiles))
     rows = -(-len(tiles) // columns)
     width = columns * size + (columns + 1) * GAP
