@@ -57,10 +57,47 @@ int SpatialGrid::nearest(const Vec3& q, double max_distance) const {
   int best = -1;
   if (points_.empty()) return best;
   double best_d2 = max_distance * max_distance;
-  visit(cell_of(q - Vec3::Constant(max_distance)), cell_of(q + Vec3::Constant(max_distance)), [&](int i) {
-    const double d2 = (points_[static_cast<size_t>(i)] - q).squaredNorm();
-    if (d2 <= best_d2) { best_d2 = d2; best = i; }
-  });
+  auto scan = [&](size_t c) {
+    for (int k = start_[c]; k < start_[c + 1]; ++k) {
+      const int i = order_[static_cast<size_t>(k)];
+      const double d2 = (points_[static_cast<size_t>(i)] - q).squaredNorm();
+      // Ties go to the larger index, whatever order the cells are visited in.
+      if (d2 < best_d2 || (d2 == best_d2 && i > best)) { best_d2 = d2; best = i; }
+    }
+  };
+  // Per axis: the query's position in cells, its cell and the range of cells
+  // within max_distance; gap(k, c) is the squared distance from q to slab c.
+  std::array<double, 3> f{};
+  std::array<int, 3> home{}, lo{}, hi{};
+  const double reach = max_distance / cell_;
+  for (int k = 0; k < 3; ++k) {
+    f[k] = (q[k] - origin_[k]) / cell_;
+    auto clamp = [&](double x) { return static_cast<int>(std::clamp(std::floor(x), 0.0, double(dims_[k] - 1))); };
+    home[k] = clamp(f[k]);
+    lo[k] = clamp(f[k] - reach);
+    hi[k] = clamp(f[k] + reach);
+  }
+  auto gap = [&](int k, int c) {
+    const double g = c < home[k] ? f[k] - (c + 1) : (c > home[k] ? c - f[k] : 0.0);
+    return g > 0 ? g * g * cell_ * cell_ : 0.0;
+  };
+  // The query's own cell first: its nearest point usually bounds the search
+  // so tightly that most of the other cells can be skipped unread.
+  auto index = [&](int x, int y, int z) { return (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x; };
+  const size_t home_cell = index(home[0], home[1], home[2]);
+  scan(home_cell);
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    const double gz = gap(2, z);
+    if (gz > best_d2) continue;
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      const double gyz = gz + gap(1, y);
+      if (gyz > best_d2) continue;
+      for (int x = lo[0]; x <= hi[0]; ++x) {
+        const size_t c = index(x, y, z);
+        if (c != home_cell && gyz + gap(0, x) <= best_d2) scan(c);
+      }
+    }
+  }
   return best;
 }
 

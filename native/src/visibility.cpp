@@ -52,16 +52,23 @@ std::vector<char> visible_along(const Mesh& mesh, const Vec3& view, const Vec3& 
     if (std::abs(area) < 1e-12) continue;
     const int xa = static_cast<int>(std::floor(px.minCoeff())), xb = static_cast<int>(std::ceil(px.maxCoeff()));
     const int ya = static_cast<int>(std::floor(py.minCoeff())), yb = static_cast<int>(std::ceil(py.maxCoeff()));
-    for (int y = std::max(ya, 0); y <= std::min(yb, h - 1); ++y)
-      for (int x = std::max(xa, 0); x <= std::min(xb, w - 1); ++x) {
-        const double sx = x + 0.5, sy = y + 0.5;
-        const double l1 = ((px[2] - sx) * (py[0] - sy) - (px[0] - sx) * (py[2] - sy)) / area;
-        const double l2 = ((px[0] - sx) * (py[1] - sy) - (px[1] - sx) * (py[0] - sy)) / area;
+    // The barycentric weights are affine in the pixel centre (sx, sy):
+    // l = l(origin) + dl/dx sx + dl/dy sy, so a row steps by one addition.
+    auto affine = [&](int i, int j) {  // weight of the corner opposite edge (i, j), as (at 0, d/dx, d/dy)
+      return Eigen::Vector3d((px[i] * py[j] - px[j] * py[i]) / area, (py[i] - py[j]) / area, (px[j] - px[i]) / area);
+    };
+    const Eigen::Vector3d w1 = affine(2, 0), w2 = affine(0, 1);
+    const int x_first = std::max(xa, 0), x_last = std::min(xb, w - 1);
+    for (int y = std::max(ya, 0); y <= std::min(yb, h - 1); ++y) {
+      const double sy = y + 0.5, sx0 = x_first + 0.5;
+      double l1 = w1[0] + w1[1] * sx0 + w1[2] * sy, l2 = w2[0] + w2[1] * sx0 + w2[2] * sy;
+      for (int x = x_first; x <= x_last; ++x, l1 += w1[1], l2 += w2[1]) {
         const double l0 = 1 - l1 - l2;
         if (l0 < 0 || l1 < 0 || l2 < 0) continue;
         float& z = cell(x, y);
         z = std::max(z, static_cast<float>(l0 * pz[0] + l1 * pz[1] + l2 * pz[2]));
       }
+    }
   }
 
   for (Eigen::Index i = 0; i < n; ++i) {
