@@ -27,10 +27,25 @@ def _sequential(t):
     return np.hstack([low + (high - low) * t, np.ones((len(t), 1))])
 
 
-def _robust_unit(x):
-    """x scaled to [0, 1] between its 2nd and 98th percentiles (outliers would flatten the picture)."""
-    lo, hi = np.percentile(x, [2, 98])
-    return (x - lo) / (hi - lo) if hi > lo else np.zeros_like(x)
+def _linear(rgba):
+    """The maps are picked as display (sRGB) colours; a float colour attribute holds linear ones."""
+    rgb = rgba[:, :3]
+    rgb = np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+    return np.hstack([rgb, rgba[:, 3:]])
+
+
+def _rank(x):
+    """Each value's rank in [0, 1]: a few extreme values at creases would
+    otherwise wash out the rest of the picture."""
+    rank = np.empty(len(x))
+    rank[np.argsort(x, kind="stable")] = np.arange(len(x)) / max(len(x) - 1, 1)
+    return rank
+
+
+def _signed_rank(k):
+    """0.5 where the curvature is 0, towards 1 (elliptic: tips, bumps) and 0
+    (saddles: the groove around a nostril, the lip line) by the rank of |k|."""
+    return 0.5 + 0.5 * np.sign(k) * _rank(np.abs(k))
 
 
 def colour_attributes(head, fields):
@@ -39,10 +54,10 @@ def colour_attributes(head, fields):
     active, render = attributes.active_color_index, attributes.render_color_index
     had_any = len(attributes) > 0
     names = []
-    for name, rgba in ((CURVATURE, _diverging(np.asarray(fields["gaussian_equalized"]))),
-                       (NORMAL_RATE, _sequential(_robust_unit(np.asarray(fields["normal_rate"]))))):
+    for name, rgba in ((CURVATURE, _diverging(_signed_rank(np.asarray(fields["gaussian"])))),
+                       (NORMAL_RATE, _sequential(_rank(np.asarray(fields["normal_rate"]))))):
         attribute = attributes.new(name, 'FLOAT_COLOR', 'POINT')
-        attribute.data.foreach_set("color", rgba.astype(np.float32).ravel())
+        attribute.data.foreach_set("color", _linear(rgba).astype(np.float32).ravel())
         names.append(attribute.name)
     if had_any:
         attributes.active_color_index, attributes.render_color_index = active, render
@@ -79,5 +94,6 @@ def muscle_curves(head, collection, muscles, name, thickness):
     collection.objects.link(obj)
     obj.parent = head
     obj.hide_render = True
+    obj.show_in_front = True   # the muscles lie under the skin they move
     record.tag(obj, head, "muscles")
     return obj
