@@ -343,29 +343,57 @@ class UserDataTest(RiggedSampleHead):
 
 
 class BatchTest(unittest.TestCase):
-    """scripts/autorig.py, the TD's batch: one bad head does not stop the others."""
+    """scripts/autorig.py, the TD's batch: one bad head in ten does not stop the others."""
 
-    def test_rigs_the_good_heads_and_reports_the_bad(self):
+    def run_batch(self, heads, out, *options):
         import subprocess
-        out = tempfile.mkdtemp(prefix="facerig_batch_")
-        triangle = os.path.join(out, "triangle.obj")
-        with open(triangle, "w") as f:
-            f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
-        heads = [helpers.sample_head()[0], triangle, os.path.join(out, "missing.obj")]
         proc = subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", "--python",
                                os.path.join(helpers.ROOT, "scripts", "autorig.py"), "--"] + heads +
-                              ["-o", os.path.join(out, "rigged"), "--glb", "--blink-steps", "2"],
+                              ["-o", out] + list(options),
                               stdin=subprocess.DEVNULL, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                              text=True, timeout=300)
-        lines = [l for l in proc.stdout.splitlines() if l.startswith("autorig: ")]
+                              text=True, timeout=600)
+        return proc, [line for line in proc.stdout.splitlines() if line.startswith("autorig: ")]
+
+    def test_one_bad_head_in_ten(self):
+        work = tempfile.mkdtemp(prefix="facerig_batch_")
+        sample = helpers.sample_head()[0]
+        for f in os.listdir(os.path.dirname(sample)):   # the OBJ's MTL and images, found beside each copy
+            os.symlink(os.path.join(os.path.dirname(sample), f), os.path.join(work, f))
+        heads = []
+        for k in range(10):
+            heads.append(os.path.join(work, "head_%d.obj" % k))
+            if k == 4:
+                with open(heads[-1], "w") as f:
+                    f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+            else:
+                os.symlink(sample, heads[-1])
+        out = os.path.join(work, "rigged")
+        proc, lines = self.run_batch(heads, out, "--no-arkit", "--no-pictures", "--blink-steps", "1")
         self.assertEqual(proc.returncode, 1, proc.stdout[-3000:])
-        self.assertEqual(len(lines), 4, lines)
-        self.assertTrue(lines[0].startswith("autorig: ok"), lines[0])
-        self.assertIn("too small to be a head", lines[1])
-        self.assertIn("no such file", lines[2])
+        self.assertEqual(len(lines), 11, lines)
+        for k, line in enumerate(lines[:10]):
+            self.assertTrue(line.startswith("autorig: FAILED" if k == 4 else "autorig: ok"), line)
+        self.assertIn("too small to be a head", lines[4])
+        self.assertEqual(lines[10], "autorig: 9 rigged, 1 failed")
+        for k in range(10):
+            self.assertEqual(os.path.isfile(os.path.join(out, "head_%d.blend" % k)), k != 4)
+        with bpy.data.libraries.load(os.path.join(out, "head_9.blend")) as (data_from, _):
+            self.assertIn("FaceRig_head_9_controls", data_from.objects)
+            self.assertIn("FaceRig_head_9_smile", data_from.actions)
+
+    def test_glb_and_files_it_cannot_read(self):
+        work = tempfile.mkdtemp(prefix="facerig_batch_")
+        stl = os.path.join(work, "head.stl")
+        open(stl, "w").close()
+        heads = [os.path.join(work, "missing.obj"), stl, helpers.sample_head()[0]]
+        proc, lines = self.run_batch(heads, os.path.join(work, "out"), "--glb", "--no-pictures")
+        self.assertEqual(proc.returncode, 1, proc.stdout[-3000:])
+        self.assertIn("no such file", lines[0])
+        self.assertIn("cannot read '.stl' files", lines[1])
+        self.assertTrue(lines[2].startswith("autorig: ok"), lines[2])
         self.assertEqual(lines[3], "autorig: 1 rigged, 2 failed")
-        blend = os.path.join(out, "rigged", "sample_head.blend")
-        self.assertTrue(os.path.isfile(os.path.join(out, "rigged", "sample_head.glb")))
-        with bpy.data.libraries.load(blend) as (data_from, _):
-            self.assertIn("FaceRig_sample_head_controls", data_from.objects)
-            self.assertIn("FaceRig_sample_head_smile", data_from.actions)
+        self.assertTrue(os.path.isfile(os.path.join(work, "out", "sample_head.glb")))
+
+
+if __name__ == "__main__":
+    unittest.main()
