@@ -11,6 +11,8 @@ endif()
 option(FACERIG_PYTHON "Build the pybind11 module (for the Python that Blender runs)" ON)
 option(FACERIG_TESTS "Build the GoogleTest unit tests" ON)
 option(FACERIG_BENCH "Build the Google Benchmark programs" ON)
+option(FACERIG_SANITIZE "Build everything in native/ with ASan and UBSan (scripts/sanitize.sh)" OFF)
+option(FACERIG_FUZZ "Build the libFuzzer targets of native/fuzz (clang; scripts/fuzz.sh)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)

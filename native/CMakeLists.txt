@@ -1,3 +1,6 @@
+# ASan/UBSan/libFuzzer instrumentation, when FACERIG_SANITIZE or FACERIG_FUZZ asks for it.
+include(cmake/sanitizers.cmake)
+
 # The core: pure functions over plain structs, no Blender, no Python.
 file(GLOB FACERIG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(facerig_core STATIC ${FACERIG_CORE_SOURCES})
@@ -38,4 +41,8 @@ if(FACERIG_BENCH)
   add_executable(facerig_bench ${FACERIG_BENCH_SOURCES})
   target_link_libraries(facerig_bench PRIVATE facerig_core benchmark::benchmark)
   target_compile_definitions(facerig_bench PRIVATE FACERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+if(FACERIG_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -2,7 +2,9 @@
 # Installs the Debian packages the project needs, only when some are missing.
 # Fast no-op when everything is present. Run as root (or with sudo available).
 # xvfb: Blender's undo needs a window, so the undo test runs Blender on a
-# virtual display.
+# virtual display. clang and libclang-rt-14-dev (libFuzzer and the sanitizer
+# runtimes of Debian 12's clang 14): scripts/fuzz.sh. ninja-build: the
+# sanitizer and fuzz builds (it keeps both cores busy).
 set -euo pipefail
 
 PACKAGES=(
@@ -10,6 +12,7 @@ PACKAGES=(
   cmake g++ pybind11-dev libeigen3-dev libopenmesh-dev nlohmann-json3-dev
   libstb-dev libgtest-dev libbenchmark-dev
   xvfb xauth
+  clang libclang-rt-14-dev ninja-build
 )
 
 missing=()

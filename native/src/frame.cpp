@@ -99,14 +99,15 @@ double up_vote(const std::vector<Vec3>& pts, const Vec3& tip, const Vec3& up, co
 
 // Area-weighted mean normal of the skin triangles within radius of c: the
 // way the face as a whole looks (forehead, cheeks and chin balance), which
-// is steadier than the nose's own axis.
-Vec3 mean_normal(const Mesh& mesh, const std::vector<char>& skin, const Vec3& c, double radius) {
+// is steadier than the nose's own axis. Triangles count with the winding of
+// their neighbours (Topology::winding), so flipped faces do not cancel it.
+Vec3 mean_normal(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Vec3& c, double radius) {
   Vec3 sum = Vec3::Zero();
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    if (!skin[mesh.triangles(t, 0)]) continue;
+    if (!skin[mesh.triangles(t, 0)] || !topo.winding[t]) continue;
     const Vec3 a = mesh.vertices.row(mesh.triangles(t, 0)), b = mesh.vertices.row(mesh.triangles(t, 1)),
                d = mesh.vertices.row(mesh.triangles(t, 2));
-    if (((a + b + d) / 3 - c).norm() < radius) sum += (b - a).cross(d - a);
+    if (((a + b + d) / 3 - c).norm() < radius) sum += double(topo.winding[t]) * (b - a).cross(d - a);
   }
   return sum;
 }
@@ -133,7 +134,16 @@ void measure(HeadFrame& f, const Mesh& mesh, const std::vector<int>& pts) {
 }
 
 // The most forward skin vertex within `radius` of `near` (all skin when radius <= 0).
+// `near` is a surface sample, not a vertex: on triangles larger than the
+// radius no vertex may lie within it, so the radius reaches at least as far
+// as the nearest vertex (found by fuzz_detect; it returned -1 and the
+// caller read vertex -1).
 int most_forward(const Mesh& mesh, const std::vector<int>& pts, const Vec3& front, const Vec3& near, double radius) {
+  if (radius > 0) {
+    double nearest = 1e300;
+    for (int v : pts) nearest = std::min(nearest, (row(mesh, v) - near).norm());
+    radius = std::max(radius, nearest);
+  }
   int best = -1;
   double top = -1e300;
   for (int v : pts) {
@@ -162,7 +172,7 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
                      " vertices on its largest part)");
   // Even samples: the mirror plane must not lean towards the denser half,
   // nor the nose search miss a coarse mask's nose.
-  const std::vector<Vec3> pts = sample_surface(mesh, skin, 12000);
+  const std::vector<Vec3> pts = sample_surface(mesh, skin, 12000, &topo.representative);
   const MirrorPlane plane = find_mirror_plane(pts);
   double rms = 0;
   for (const Vec3& p : pts) rms += (p - plane.point).squaredNorm();
@@ -205,8 +215,11 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
       throw InputError("no nose found: the mesh does not look like a face");
     near_nose = best.tip;
     nose_reach = 0.15 * rms;
-    Vec3 look = mean_normal(mesh, skin, best.tip, 0.5 * rms);
+    Vec3 look = mean_normal(mesh, topo, skin, best.tip, 0.5 * rms);
     look -= look.dot(axis) * axis;
+    // A mesh wound inside out (normals inwards) shows the same face: its
+    // mean normal is taken along the way the nose points.
+    if (look.dot(f.front) < 0) look = -look;
     if (look.norm() > 0 && look.normalized().dot(f.front) > 0.5) f.front = look.normalized();
     f.front_from = "detected";
   }

@@ -27,10 +27,12 @@ SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
   Points laplace = Points::Zero(n, 3);  // sum of cot weights * (x_i - x_j)
 
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    // Degenerate and doubled triangles are left out; flipped ones count with
+    // their neighbours' winding, so the normals agree (Topology::winding).
+    if (!topo.winding[t]) continue;
     const Eigen::Vector3i f = welded_triangle(mesh, topo, t);
-    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;
     const Vec3 p[3] = {mesh.vertices.row(f[0]), mesh.vertices.row(f[1]), mesh.vertices.row(f[2])};
-    const Vec3 cross = (p[1] - p[0]).cross(p[2] - p[0]);
+    const Vec3 cross = double(topo.winding[t]) * (p[1] - p[0]).cross(p[2] - p[0]);
     const double area = 0.5 * cross.norm();
     if (area <= 0) continue;
     double angle[3], cot[3];

@@ -1,9 +1,55 @@
 #include "facerig/mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 namespace facerig {
+namespace {
+
+// A face reaching absurdly far from the rest of the mesh (a corrupt vertex
+// at 1e30) would set the mesh's size alone, and every tolerance downstream
+// is a fraction of that size: the head would weld into one point and be
+// refused as "too small to be a head (1 vertices ...)", which misleads.
+// "Absurdly far": more than 1e4 times the median distance of the faces'
+// vertices from their median point, far beyond any part of a head or body
+// (a loose vertex no face uses is ignored by every stage, so it may be anywhere).
+void reject_far_vertex(const Mesh& mesh) {
+  const Eigen::Index n = mesh.vertices.rows();
+  std::vector<char> used(static_cast<size_t>(n), 0);
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+    for (int c = 0; c < 3; ++c) used[static_cast<size_t>(mesh.triangles(t, c))] = 1;
+  std::vector<double> values;
+  values.reserve(static_cast<size_t>(n));
+  auto median = [&]() {
+    std::nth_element(values.begin(), values.begin() + static_cast<long>(values.size() / 2), values.end());
+    return values[values.size() / 2];
+  };
+  Vec3 middle;
+  for (int k = 0; k < 3; ++k) {
+    values.clear();
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (used[i]) values.push_back(mesh.vertices(i, k));
+    middle[k] = median();
+  }
+  values.clear();
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (used[i]) values.push_back((mesh.vertices.row(i).transpose() - middle).norm());
+  const double typical = median();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double d = (mesh.vertices.row(i).transpose() - middle).norm();
+    if (used[i] && typical > 0 && !(d <= 1e4 * typical)) {
+      char line[200];
+      std::snprintf(line, sizeof line, "vertex %lld lies absurdly far from the rest of the mesh (%.3g away; the "
+                    "mesh is about %.3g across): a stray vertex?", static_cast<long long>(i), d, 2 * typical);
+      throw InputError(line);
+    }
+  }
+}
+
+}  // namespace
 
 void validate(const Mesh& mesh) {
   const Eigen::Index n = mesh.vertices.rows();
@@ -14,6 +60,7 @@ void validate(const Mesh& mesh) {
       throw InputError("vertex " + std::to_string(i) + " has a non-finite (NaN or infinite) coordinate");
   if (mesh.triangles.minCoeff() < 0 || mesh.triangles.maxCoeff() >= n)
     throw InputError("a face refers to a vertex index outside 0.." + std::to_string(n - 1));
+  reject_far_vertex(mesh);
   if (mesh.corner_uvs.rows() != 0 && mesh.corner_uvs.rows() != 3 * mesh.triangles.rows())
     throw InputError("corner UVs must have 3 rows per triangle");
   if (!mesh.triangle_material.empty() &&

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <tuple>
+#include <utility>
 
 namespace facerig {
 namespace {
@@ -32,11 +35,111 @@ int find_root(std::vector<int>& parent, int a) {
   return a;
 }
 
+// The triangle's welded corners, sorted.
+std::array<int, 3> sorted_corners(const Mesh& mesh, const std::vector<int>& rep, Eigen::Index t) {
+  std::array<int, 3> c{rep[mesh.triangles(t, 0)], rep[mesh.triangles(t, 1)], rep[mesh.triangles(t, 2)]};
+  std::sort(c.begin(), c.end());
+  return c;
+}
+
+// 1 for the triangles that count, 0 for those left out (Topology::winding):
+// a corner repeated after welding; no area (collinear corners: a sliver's
+// normal points anywhere and its cotangent weights blow up, which swamps the
+// curvature of its neighbours); the same welded corners as an earlier
+// triangle, however wound (a doubled face would make its edges look
+// non-manifold, i.e. open, and count its angles twice).
+std::vector<signed char> counted_triangles(const Mesh& mesh, const std::vector<int>& rep) {
+  const Eigen::Index T = mesh.triangles.rows();
+  const int n = static_cast<int>(mesh.vertices.rows());
+  std::vector<signed char> counted(static_cast<size_t>(T), 1);
+  std::vector<int> start(static_cast<size_t>(n) + 1, 0);
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const std::array<int, 3> c = sorted_corners(mesh, rep, t);
+    const Vec3 p0 = mesh.vertices.row(mesh.triangles(t, 0)), p1 = mesh.vertices.row(mesh.triangles(t, 1)),
+               p2 = mesh.vertices.row(mesh.triangles(t, 2));
+    const double longest = std::max({(p1 - p0).squaredNorm(), (p2 - p0).squaredNorm(), (p2 - p1).squaredNorm()});
+    // Relative to the longest edge, so at any scale; 1e-10 is far below any
+    // real sliver and above the rounding of a midpoint placed on an edge.
+    if (c[0] == c[1] || c[1] == c[2] || (p1 - p0).cross(p2 - p0).norm() <= 1e-10 * longest) counted[t] = 0;
+    else ++start[static_cast<size_t>(c[0]) + 1];
+  }
+  // Duplicates: bucketed by their lowest corner (a counting sort), each
+  // small bucket sorted by the other two; the first of equals is kept.
+  for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<int> order(static_cast<size_t>(start[n]));
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (Eigen::Index t = 0; t < T; ++t)
+    if (counted[t]) order[fill[sorted_corners(mesh, rep, t)[0]]++] = static_cast<int>(t);
+  std::vector<std::pair<long long, int>> bucket;  // (other two corners, triangle)
+  for (int v = 0; v < n; ++v) {
+    if (start[v + 1] - start[v] < 2) continue;
+    bucket.clear();
+    for (int k = start[v]; k < start[v + 1]; ++k) {
+      const auto c = sorted_corners(mesh, rep, order[k]);
+      bucket.emplace_back(static_cast<long long>(c[1]) * n + c[2], order[k]);
+    }
+    std::sort(bucket.begin(), bucket.end());
+    for (size_t i = 1; i < bucket.size(); ++i)
+      if (bucket[i].first == bucket[i - 1].first) counted[bucket[i].second] = 0;
+  }
+  return counted;
+}
+
+// Union-find that also keeps, for each triangle, whether it is wound the
+// other way from its root (parity), so that patches can be made consistent.
+class WindingSets {
+ public:
+  explicit WindingSets(size_t count) : parent_(count), flip_(count, 0) { std::iota(parent_.begin(), parent_.end(), 0); }
+  // The root of t and t's parity relative to it (the path is compressed).
+  std::pair<int, char> find(int t) {
+    int root = t;
+    char parity = 0;
+    while (parent_[root] != root) {
+      parity ^= flip_[root];
+      root = parent_[root];
+    }
+    const char result = parity;
+    while (parent_[t] != t) {
+      const int next = parent_[t];
+      const char own = flip_[t];
+      parent_[t] = root;
+      flip_[t] = parity;
+      parity ^= own;
+      t = next;
+    }
+    return {root, result};
+  }
+  // a and b must differ in winding when `differ`; a contradiction (a Moebius
+  // strip, or a fold through a non-manifold region) keeps what was there.
+  void join(int a, int b, bool differ) {
+    const auto [ra, pa] = find(a);
+    const auto [rb, pb] = find(b);
+    if (ra == rb) return;
+    parent_[ra] = rb;
+    flip_[ra] = static_cast<char>(pa ^ pb ^ (differ ? 1 : 0));
+  }
+
+ private:
+  std::vector<int> parent_;
+  std::vector<char> flip_;
+};
+
 }  // namespace
 
 double default_weld_tolerance(const Mesh& mesh) {
-  const Vec3 extent = (mesh.vertices.colwise().maxCoeff() - mesh.vertices.colwise().minCoeff()).transpose();
-  return 1e-7 * extent.norm();
+  // Over the vertices the triangles use: a stray loose vertex far away (a
+  // modelling leftover at 1e30) would otherwise set a tolerance that welds
+  // the whole head into one point ("too small to be a head (1 vertices)").
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const int v = mesh.triangles(t, c);
+      if (v < 0 || v >= mesh.vertices.rows()) continue;
+      lo = lo.cwiseMin(mesh.vertices.row(v).transpose());
+      hi = hi.cwiseMax(mesh.vertices.row(v).transpose());
+    }
+  if (!(lo.array() <= hi.array()).all()) return 0.0;  // no triangles: nothing to weld across
+  return 1e-7 * (hi - lo).norm();
 }
 
 Eigen::Vector3i welded_triangle(const Mesh& mesh, const Topology& topo, Eigen::Index t) {
@@ -49,46 +152,125 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
   const int n = static_cast<int>(mesh.vertices.rows());
   const Eigen::Index T = mesh.triangles.rows();
   topo.representative = weld(mesh.vertices, weld_tolerance);
+  topo.winding = counted_triangles(mesh, topo.representative);
 
-  // Undirected edges (a < b) of the non-degenerate welded triangles,
-  // bucketed by their lower end (a counting sort: linear in the mesh), each
-  // small bucket sorted so equal edges are adjacent. Multiplicity 1 is an
-  // open boundary, more than 2 a non-manifold edge.
+  // Undirected edges (a < b) of the counted welded triangles, bucketed by
+  // their lower end (a counting sort: linear in the mesh), each small bucket
+  // sorted so equal edges are adjacent; each entry also holds its triangle
+  // and whether that runs from a to b. Multiplicity 1 is an open boundary,
+  // more than 2 a non-manifold edge.
   std::vector<int> face_count(n + 1, 0), bucket_start(n + 1, 0);
   auto for_each_edge = [&](auto&& f) {
     for (Eigen::Index t = 0; t < T; ++t) {
+      if (!topo.winding[t]) continue;
       const Eigen::Vector3i w = welded_triangle(mesh, topo, t);
-      if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) continue;
-      for (int c = 0; c < 3; ++c) f(std::min(w[c], w[(c + 1) % 3]), std::max(w[c], w[(c + 1) % 3]), w[c]);
+      for (int c = 0; c < 3; ++c) {
+        const int a = std::min(w[c], w[(c + 1) % 3]), b = std::max(w[c], w[(c + 1) % 3]);
+        f(a, b, w[c], static_cast<int>(2 * t + (w[c] == a ? 1 : 0)));
+      }
     }
   };
-  for_each_edge([&](int a, int, int corner) {
+  for_each_edge([&](int a, int, int corner, int) {
     ++bucket_start[a + 1];
     ++face_count[corner];
   });
   for (int v = 0; v < n; ++v) bucket_start[v + 1] += bucket_start[v];
-  std::vector<int> upper(static_cast<size_t>(bucket_start[n]));
+  std::vector<std::pair<int, int>> upper(static_cast<size_t>(bucket_start[n]));  // (b, 2 t + runs a -> b)
   std::vector<int> fill(bucket_start.begin(), bucket_start.end() - 1);
-  for_each_edge([&](int a, int b, int) { upper[fill[a]++] = b; });
+  for_each_edge([&](int a, int b, int, int side) { upper[fill[a]++] = {b, side}; });
 
   topo.boundary.assign(n, 0);
   std::vector<int> degree(n + 1, 0);
   std::vector<std::pair<int, int>> unique_edges;
   unique_edges.reserve(upper.size() / 2 + 1);
+  // A manifold edge whose two triangles run along it the same way joins
+  // triangles wound oppositely (flipped faces, or a fold: see below).
+  bool flipped_faces = false;
+  auto same_way = [](const auto& e) { return (e->second & 1) == ((e + 1)->second & 1); };
   for (int a = 0; a < n; ++a) {
     const auto first = upper.begin() + bucket_start[a], last = upper.begin() + bucket_start[a + 1];
     std::sort(first, last);
     for (auto i = first; i != last;) {
       auto j = i;
-      while (j != last && *j == *i) ++j;
-      const int b = *i;
+      while (j != last && j->first == i->first) ++j;
+      const int b = i->first;
       if (j - i != 2) topo.boundary[a] = topo.boundary[b] = 1;
+      else flipped_faces = flipped_faces || same_way(i);
       unique_edges.emplace_back(a, b);
       ++degree[a];
       ++degree[b];
       i = j;
     }
   }
+  // Only when there are such edges (most files are wound consistently, and
+  // this pass costs). Patches are first grown across the edges whose
+  // windings agree. Two patches that meet along same-way edges are wound
+  // oppositely when the normals across those edges, as stored, point apart
+  // by more than 135 degrees on average: turned round, the surface would
+  // bend there by under 45 degrees, as a surface with some faces flipped
+  // does. Otherwise the surface folds there (the ICT heads' eye occlusion
+  // strips lie in layers that the file winds alike) and both keep the
+  // file's winding. Each patch finally keeps the winding most of its
+  // triangles have, so a mesh wound consistently keeps its own (inside-out
+  // stays inside-out).
+  if (flipped_faces) {
+    auto unit_normal = [&](int t) {
+      const Vec3 p0 = mesh.vertices.row(mesh.triangles(t, 0)), p1 = mesh.vertices.row(mesh.triangles(t, 1)),
+                 p2 = mesh.vertices.row(mesh.triangles(t, 2));
+      return Vec3((p1 - p0).cross(p2 - p0).normalized());
+    };
+    WindingSets sets(static_cast<size_t>(T));
+    std::vector<std::pair<int, int>> crossings;  // same-way edges: their two triangles
+    for (int a = 0; a < n; ++a) {
+      const auto first = upper.begin() + bucket_start[a], last = upper.begin() + bucket_start[a + 1];
+      for (auto i = first; i != last;) {
+        auto j = i;
+        while (j != last && j->first == i->first) ++j;
+        if (j - i == 2) {
+          if (same_way(i)) crossings.emplace_back(i->second / 2, (i + 1)->second / 2);
+          else sets.join(i->second / 2, (i + 1)->second / 2, false);
+        }
+        i = j;
+      }
+    }
+    struct Vote {
+      int a, b;       // two patches (their roots), a < b
+      double cosine;  // summed over the edges between them
+      int edges;
+    };
+    std::vector<Vote> votes;
+    votes.reserve(crossings.size());
+    for (const auto& [s, t] : crossings) {
+      const int ra = sets.find(s).first, rb = sets.find(t).first;
+      if (ra != rb) votes.push_back({std::min(ra, rb), std::max(ra, rb), unit_normal(s).dot(unit_normal(t)), 1});
+    }
+    std::sort(votes.begin(), votes.end(), [](const Vote& x, const Vote& y) { return std::tie(x.a, x.b) < std::tie(y.a, y.b); });
+    std::vector<Vote> summed;
+    for (const Vote& v : votes)
+      if (!summed.empty() && summed.back().a == v.a && summed.back().b == v.b) {
+        summed.back().cosine += v.cosine;
+        ++summed.back().edges;
+      } else {
+        summed.push_back(v);
+      }
+    // The clearest evidence first: a later, weaker one that contradicts it is ignored.
+    std::sort(summed.begin(), summed.end(), [](const Vote& x, const Vote& y) { return x.cosine < y.cosine; });
+    const double kFlippedCosine = -0.7071;  // cos 135 degrees
+    for (const Vote& v : summed)
+      if (v.cosine < kFlippedCosine * v.edges) sets.join(v.a, v.b, true);
+    std::vector<int> majority(static_cast<size_t>(T), 0);
+    for (Eigen::Index t = 0; t < T; ++t)
+      if (topo.winding[t]) {
+        const auto [root, flipped] = sets.find(static_cast<int>(t));
+        majority[root] += flipped ? -1 : 1;
+      }
+    for (Eigen::Index t = 0; t < T; ++t)
+      if (topo.winding[t]) {
+        const auto [root, flipped] = sets.find(static_cast<int>(t));
+        topo.winding[t] = (flipped != 0) != (majority[root] < 0) ? -1 : 1;
+      }
+  }
+  upper = {};
 
   topo.ring_offsets.assign(n + 1, 0);
   for (int v = 0; v < n; ++v) topo.ring_offsets[v + 1] = topo.ring_offsets[v] + degree[v];
@@ -104,8 +286,8 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
   topo.faces.resize(topo.face_offsets[n]);
   fill.assign(topo.face_offsets.begin(), topo.face_offsets.end() - 1);
   for (Eigen::Index t = 0; t < T; ++t) {
+    if (!topo.winding[t]) continue;
     const Eigen::Vector3i f = welded_triangle(mesh, topo, t);
-    if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2]) continue;
     for (int c = 0; c < 3; ++c) topo.faces[fill[f[c]]++] = static_cast<int>(t);
   }
 

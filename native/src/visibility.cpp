@@ -6,15 +6,18 @@
 
 namespace facerig {
 
+// The most cells along either side of the buffer (4 MB of depths at most).
+constexpr double kMaxCells = 1024;
+
 std::vector<char> visible_along(const Mesh& mesh, const Vec3& view, const Vec3& up, double pixel,
                                 double tolerance, const std::vector<char>* occluders) {
   const Vec3 d = view.normalized();
   const Vec3 a = up.cross(d).normalized(), b = d.cross(a);
   const Eigen::Index n = mesh.vertices.rows();
-  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> screen(n, 3);  // (column, row, depth)
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> screen(n, 3);  // (column, row, depth), in world units
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vec3 p = mesh.vertices.row(i).transpose();
-    screen.row(i) << p.dot(a) / pixel, p.dot(b) / pixel, p.dot(d);
+    screen.row(i) << p.dot(a), p.dot(b), p.dot(d);
   }
   // The buffer covers the occluders only: what lies outside them is unseen
   // or, lying behind them all, needs no buffer.
@@ -29,6 +32,14 @@ std::vector<char> visible_along(const Mesh& mesh, const Vec3& view, const Vec3& 
   }
   std::vector<char> seen(static_cast<size_t>(n), 0);
   if (lo.x() > hi.x()) return seen;
+  // Occluder triangles reaching far beyond the pixel's scale (a coarse or
+  // broken mesh with a tiny head width) would make the buffer, and the time
+  // to fill it, unbounded: coarser pixels then (found by fuzz_detect, which
+  // spent minutes filling billions of cells).
+  pixel = std::max(pixel, (hi - lo).maxCoeff() / kMaxCells);
+  screen.leftCols(2) /= pixel;
+  lo /= pixel;
+  hi /= pixel;
   const double x0 = std::floor(lo.x()), y0 = std::floor(lo.y());
   const int w = static_cast<int>(hi.x() - x0) + 2, h = static_cast<int>(hi.y() - y0) + 2;
   std::vector<float> depth(static_cast<size_t>(w) * h, -std::numeric_limits<float>::infinity());
@@ -72,9 +83,10 @@ std::vector<char> visible_along(const Mesh& mesh, const Vec3& view, const Vec3& 
   }
 
   for (Eigen::Index i = 0; i < n; ++i) {
-    const int x = static_cast<int>(std::floor(screen(i, 0) - x0)), y = static_cast<int>(std::floor(screen(i, 1) - y0));
-    if (x < 0 || y < 0 || x >= w || y >= h) continue;
-    seen[i] = screen(i, 2) >= cell(x, y) - tolerance;
+    // Tested before the cast: a loose vertex far outside (at 1e30) would not fit an int.
+    const double fx = std::floor(screen(i, 0) - x0), fy = std::floor(screen(i, 1) - y0);
+    if (!(fx >= 0 && fy >= 0 && fx < w && fy < h)) continue;
+    seen[i] = screen(i, 2) >= cell(static_cast<int>(fx), static_cast<int>(fy)) - tolerance;
   }
   return seen;
 }

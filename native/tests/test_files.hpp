@@ -2,6 +2,7 @@
 // Files for tests: a scratch folder that cleans up after itself.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -13,7 +14,10 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = std::filesystem::temp_directory_path() / ("facerig_test_" + std::string(info->name()) + "_" +
+    // A parameterised test's name holds '/' (Test/param): keep the folder one level deep.
+    std::string name = info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    path_ = std::filesystem::temp_directory_path() / ("facerig_test_" + name + "_" +
                                          std::to_string(reinterpret_cast<uintptr_t>(this)));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);

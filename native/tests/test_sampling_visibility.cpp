@@ -16,8 +16,9 @@ TEST(SurfaceSamples, CountAndPlacement) {
   const Mesh m = icosphere(2.0, 3);
   const std::vector<char> all(m.vertices.rows(), 1);
   const std::vector<Vec3> s = sample_surface(m, all, 5000);
-  // The carried remainder loses at most one point per run of triangles.
-  EXPECT_NEAR(static_cast<double>(s.size()), 5000.0, 2.0);
+  // Systematic sampling: the count is the one asked for, give or take the
+  // carry left at the end and rounding.
+  EXPECT_NEAR(static_cast<double>(s.size()), 5000.0, 1.0);
   // Points lie on the triangles: between the inscribed polyhedron's face
   // distance and the sphere (edge 0.15 r -> sagitta < 0.5 % of r).
   for (const Vec3& p : s) {
@@ -30,6 +31,22 @@ TEST(SurfaceSamples, CountAndPlacement) {
   EXPECT_NEAR(octant / double(s.size()), 0.125, 0.03);
   // Deterministic.
   EXPECT_EQ(sample_surface(m, all, 5000), s);
+}
+
+TEST(SurfaceSamples, TheOrderAndWindingOfTheTrianglesDoNotMatter) {
+  // Reversed order and every other triangle flipped: the very same points,
+  // in the same order. Fine triangles (1.2 shares each) listed in any
+  // order keep the count right too.
+  const Mesh m = icosphere(2.0, 4);
+  const std::vector<char> all(m.vertices.rows(), 1);
+  Mesh r = m;
+  for (Eigen::Index k = 0; k < m.triangles.rows(); ++k) {
+    r.triangles.row(k) = m.triangles.row(m.triangles.rows() - 1 - k);
+    if (k % 2) std::swap(r.triangles(k, 1), r.triangles(k, 2));
+  }
+  const std::vector<Vec3> s = sample_surface(m, all, 6000);
+  EXPECT_EQ(sample_surface(r, all, 6000), s);
+  EXPECT_NEAR(static_cast<double>(s.size()), 6000.0, 1.0);
 }
 
 TEST(SurfaceSamples, MaskSelectsTriangles) {

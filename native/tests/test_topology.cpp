@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 #include <set>
 
 #include "facerig/geometry.hpp"
@@ -157,6 +159,79 @@ TEST(Topology, DegenerateTrianglesAreIgnored) {
   EXPECT_EQ(t.face_offsets[1] - t.face_offsets[0], 2);  // only the grid's two triangles at the corner
   const SurfaceFields f = compute_surface_fields(m, t);
   EXPECT_TRUE(f.gaussian.allFinite());
+}
+
+TEST(Topology, ZeroAreaAndDoubledTrianglesAreLeftOut) {
+  // On a sphere: a sliver along an edge (its third corner a new vertex at
+  // the edge's midpoint) and a copy of a triangle wound the other way. Both
+  // are left out (winding 0): the sphere stays closed, its curvature as it was.
+  const Mesh sphere = icosphere(1.0, 2);
+  Mesh m = sphere;
+  const Eigen::Index n = m.vertices.rows(), T = m.triangles.rows();
+  m.vertices.conservativeResize(n + 1, 3);
+  m.vertices.row(n) = 0.5 * (m.vertices.row(m.triangles(0, 0)) + m.vertices.row(m.triangles(0, 1)));
+  m.triangles.conservativeResize(T + 2, 3);
+  m.triangles.row(T) << m.triangles(0, 0), static_cast<int>(n), m.triangles(0, 1);
+  m.triangles.row(T + 1) << m.triangles(5, 0), m.triangles(5, 2), m.triangles(5, 1);
+  const Topology t = build_topology(m, default_weld_tolerance(m));
+  EXPECT_EQ(t.winding[T], 0);
+  EXPECT_EQ(t.winding[T + 1], 0);
+  for (Eigen::Index k = 0; k < T; ++k) ASSERT_EQ(t.winding[k], 1) << k;
+  for (Eigen::Index v = 0; v < n; ++v) ASSERT_FALSE(t.boundary[v]) << v;
+  EXPECT_EQ(t.face_offsets[n + 1] - t.face_offsets[n], 0);  // the sliver's corner: alone
+  const SurfaceFields a = compute_surface_fields(sphere, build_topology(sphere, default_weld_tolerance(sphere)));
+  const SurfaceFields b = compute_surface_fields(m, t);
+  EXPECT_TRUE(b.gaussian.head(n).isApprox(a.gaussian, 1e-12));
+  EXPECT_TRUE(b.normal_rate.head(n).isApprox(a.normal_rate, 1e-12));
+}
+
+TEST(Topology, FlippedTrianglesTakeTheirNeighboursWinding) {
+  // Every third triangle of a sphere wound the other way: -1 for those, the
+  // normals as the consistent sphere's. A consistently inside-out sphere
+  // keeps its own winding (+1 everywhere: H < 0 there, as test_geometry expects).
+  const Mesh sphere = icosphere(1.0, 3);
+  Mesh m = sphere;
+  for (Eigen::Index k = 0; k < m.triangles.rows(); k += 3) std::swap(m.triangles(k, 1), m.triangles(k, 2));
+  const Topology t = build_topology(m, default_weld_tolerance(m));
+  for (Eigen::Index k = 0; k < m.triangles.rows(); ++k) ASSERT_EQ(t.winding[k], k % 3 == 0 ? -1 : 1) << k;
+  const SurfaceFields a = compute_surface_fields(sphere, build_topology(sphere, default_weld_tolerance(sphere)));
+  const SurfaceFields b = compute_surface_fields(m, t);
+  EXPECT_TRUE(b.normals.isApprox(a.normals, 1e-12));
+  EXPECT_TRUE(b.mean.isApprox(a.mean, 1e-12));
+  Mesh inside_out = sphere;
+  inside_out.triangles.col(1).swap(inside_out.triangles.col(2));
+  const Topology u = build_topology(inside_out, default_weld_tolerance(inside_out));
+  for (signed char w : u.winding) ASSERT_EQ(w, 1);
+}
+
+TEST(Topology, AFoldIsKeptAsTheFileWindsIt) {
+  // Two triangles on the same edge, both running 0 -> 1. Turned round, the
+  // second would face away from the first: folded back flat on it (cosine
+  // near +1), or bent by 120 degrees (the normals as stored 120 degrees apart).
+  // Neither is a flipped face of a smooth surface, so both keep the file's
+  // winding. Bent by 20 degrees only, the second is a flipped face.
+  for (const auto& [angle, flipped] : {std::pair{5.0, false}, std::pair{120.0, false}, std::pair{160.0, true}}) {
+    Mesh m;
+    const double a = angle * M_PI / 180;
+    m.vertices.resize(4, 3);
+    m.vertices << 0, 0, 0, 1, 0, 0, 0.5, 1, 0, 0.5, std::cos(a), std::sin(a);
+    m.triangles.resize(2, 3);
+    m.triangles << 0, 1, 2, 0, 1, 3;
+    const Topology t = build_topology(m, default_weld_tolerance(m));
+    EXPECT_EQ(t.winding[0] * t.winding[1], flipped ? -1 : 1) << angle;
+  }
+}
+
+TEST(Topology, AStrayVertexDoesNotSetTheWeldTolerance) {
+  // A loose vertex at 1e30 that no triangle uses: the tolerance stays the
+  // sphere's, so its vertices are not welded into one.
+  Mesh m = icosphere(1.0, 2);
+  const double own = default_weld_tolerance(m);
+  m.vertices.conservativeResize(m.vertices.rows() + 1, 3);
+  m.vertices.row(m.vertices.rows() - 1) = Eigen::RowVector3d::Constant(1e30);
+  EXPECT_EQ(default_weld_tolerance(m), own);
+  const Topology t = build_topology(m, default_weld_tolerance(m));
+  EXPECT_EQ(t.part_count, 2);  // the sphere and the loose vertex
 }
 
 }  // namespace

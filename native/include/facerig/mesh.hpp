@@ -37,8 +37,9 @@ struct Mesh {
 std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices);
 
 // Checks what every stage relies on and throws InputError with the reason:
-// at least one triangle, indices in range, finite coordinates, UV/material
-// arrays of matching size, finite vertex colours.
+// at least one triangle, indices in range, finite coordinates, no face
+// reaching absurdly far from the rest, UV/material arrays of matching size,
+// finite vertex colours.
 void validate(const Mesh& mesh);
 
 // Accumulates polygons and splits them into triangle fans, so the OBJ reader

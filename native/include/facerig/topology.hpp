@@ -22,6 +22,13 @@ struct Topology {
   // Connected part of every vertex (copies share their representative's part).
   std::vector<int> part;
   int part_count = 0;
+  // Per triangle: +1 wound as stored, -1 wound the other way from its
+  // neighbours (each orientable patch keeps the winding most of its
+  // triangles have), 0 left out of rings, faces and curvature: a corner
+  // repeats after welding, it has no area, or it repeats an earlier
+  // triangle's corners. Files with flipped or doubled faces then give the
+  // surface they show.
+  std::vector<signed char> winding;
 
   int vertex_count() const { return static_cast<int>(representative.size()); }
   template <class F> void for_each_neighbour(int v, F&& f) const {
@@ -55,7 +62,8 @@ double median_edge_length(const Mesh& mesh, const Topology& topo, const std::vec
 // vertex, ids 0 .. count-1, in order of first vertex.
 std::vector<int> unwelded_parts(const Mesh& mesh, int* count = nullptr);
 
-// A tolerance that welds only what is really coincident, for any scale.
+// A tolerance that welds only what is really coincident, for any scale (of
+// the vertices the triangles use: a stray loose vertex does not count).
 double default_weld_tolerance(const Mesh& mesh);
 
 }  // namespace facerig

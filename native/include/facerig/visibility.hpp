@@ -8,7 +8,9 @@
 namespace facerig {
 
 // view: unit direction from the surface towards the viewer; up: any vector
-// not parallel to it. pixel: depth-buffer cell size in mesh units.
+// not parallel to it. pixel: depth-buffer cell size in mesh units (larger
+// when the occluders would need more than 1024 cells a side: memory and
+// time stay bounded on any mesh).
 // tolerance: how far behind the visible depth a vertex may lie and still
 // count as seen (covers the buffer's discretisation). occluders: per-vertex
 // mask, or null for every triangle.
