@@ -189,7 +189,8 @@ def _digest(values):
     return hashlib.sha1(np.ascontiguousarray(values).tobytes()).hexdigest()
 
 
-def _collection_values(collection, attribute, width, dtype=np.float32):
+def collection_values(collection, attribute, width, dtype=np.float32):
+    """A bpy collection's attribute as one flat array (foreach_get)."""
     values = np.empty(len(collection) * width, dtype=dtype)
     collection.foreach_get(attribute, values)
     return values
@@ -204,12 +205,12 @@ def head_snapshot(obj):
     keys (data, values, relations, drivers), vertex groups and weights,
     modifiers, materials, UVs, attributes, custom properties, transform."""
     mesh = obj.data
-    snap = {"vertices": _digest(_collection_values(mesh.vertices, "co", 3)),
+    snap = {"vertices": _digest(collection_values(mesh.vertices, "co", 3)),
             "matrix": tuple(tuple(r) for r in obj.matrix_world), "parent": obj.parent and obj.parent.name,
             "object_props": _props(obj), "mesh_props": _props(mesh),
             "materials": [s.material and s.material.name for s in obj.material_slots],
             "modifiers": [(m.name, m.type, m.show_viewport, m.show_render) for m in obj.modifiers],
-            "uv_layers": [(u.name, _digest(_collection_values(u.data, "uv", 2))) for u in mesh.uv_layers],
+            "uv_layers": [(u.name, _digest(collection_values(u.data, "uv", 2))) for u in mesh.uv_layers],
             "attributes": sorted((a.name, a.domain, a.data_type) for a in mesh.attributes),
             "active_colour": (mesh.color_attributes.active_color_index, mesh.color_attributes.render_color_index),
             "active_shape_key_index": obj.active_shape_key_index,
@@ -223,7 +224,7 @@ def head_snapshot(obj):
     key = mesh.shape_keys
     snap["shape_keys"] = None if key is None else [
         (b.name, b.value, b.relative_key.name, b.slider_min, b.slider_max, b.mute, b.vertex_group,
-         _digest(_collection_values(b.data, "co", 3))) for b in key.key_blocks]
+         _digest(collection_values(b.data, "co", 3))) for b in key.key_blocks]
     anim = key.animation_data if key is not None else None
     snap["key_drivers"] = None if anim is None else sorted(
         (d.data_path, d.driver.expression) for d in anim.drivers)

@@ -40,6 +40,29 @@ class SampleHeadTextureTest(unittest.TestCase):
     def test_material_image_gives_the_texture_landmarks(self):
         self.check_texture_points(api.detect_landmarks(self.head), "sample head, colour from the material")
 
+    def test_a_large_image_is_read_from_its_file_with_the_same_result(self):
+        # Large images go to the core as their file (FROM_FILE_TEXELS); with
+        # the limit at 0 the sample head's 1024 x 1024 PNG does: the same
+        # 21 landmarks as from Blender's pixels, to rounding.
+        from facerig import mesh_io
+        from_pixels = api.detect_landmarks(self.head)
+        limit = mesh_io.FROM_FILE_TEXELS
+        mesh_io.FROM_FILE_TEXELS = 0
+        try:
+            _, images, _, notes = mesh_io.surface_colour(self.head)
+            from_file = api.detect_landmarks(self.head)
+        finally:
+            mesh_io.FROM_FILE_TEXELS = limit
+        self.assertTrue(any(isinstance(i, str) for i in images), images)
+        self.assertEqual(notes, [])
+        self.check_texture_points(from_file, "sample head, colour from the image file")
+        for name, point in from_pixels["landmarks"].items():
+            other = from_file["landmarks"][name]
+            if point is None:
+                self.assertIsNone(other, name)
+                continue
+            self.assertLess(np.linalg.norm(np.subtract(point["xyz"], other["xyz"])), 1e-6, name)
+
     def test_vertex_colours_stand_in_for_a_texture(self):
         # The colours the texture gave, as a colour attribute, with the image removed.
         module = native.get()

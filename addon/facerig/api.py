@@ -121,10 +121,17 @@ def landmark_names():
 # -- the rig ------------------------------------------------------------------
 
 # Blender's convention, in world space. Used as a hint only when the detected
-# axes agree with it to within this angle: a head imported lying down or
-# facing +Y keeps its own detected axes.
-_BLENDER_UP, _BLENDER_FRONT = (0.0, 0.0, 1.0), (0.0, -1.0, 0.0)
-_HINT_AGREEMENT_DEGREES = 30.0
+# axes agree with it: a head imported lying down, nodding, leaning or facing
+# +Y keeps its own detected axes. The detected left (the mirror plane's
+# normal) is the axis the detector finds best: upright heads (ICT, the Lee
+# Perry-Smith scan, MediaPipe, the sample head) agree with Blender's to 0.2
+# degrees, and a hint leaning 1 degree off moved the sample head's ears 14 %
+# IOD (15 degrees: 27 %). Up and front agree to 0.6-4.8 degrees only (the
+# nose points a little off the head's front); a hint nodding 15 degrees off
+# put the Lee scan's landmarks up to 50 % IOD off.
+_BLENDER_UP, _BLENDER_FRONT, _BLENDER_LEFT = (0.0, 0.0, 1.0), (0.0, -1.0, 0.0), (1.0, 0.0, 0.0)
+_HINT_AGREEMENT_DEGREES = 10.0
+_HINT_LEFT_AGREEMENT_DEGREES = 0.5
 
 
 def _check_head(obj):
@@ -148,19 +155,25 @@ def _angle(a, b):
     return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
+def _blender_axes_hint(obj, frame):
+    """(up, front): Blender's axes in the object's local space when the
+    detected axes agree with them, else None."""
+    up, front, left = (_local_direction(obj, d) for d in (_BLENDER_UP, _BLENDER_FRONT, _BLENDER_LEFT))
+    if (_angle(frame["left"], left) < _HINT_LEFT_AGREEMENT_DEGREES
+            and _angle(frame["up"], up) < _HINT_AGREEMENT_DEGREES
+            and _angle(frame["front"], front) < _HINT_AGREEMENT_DEGREES):
+        return up, front
+    return None
+
+
 def _detect(obj, o):
     """Detection in the object's local space, with Blender's axes as a hint when they fit."""
     detect = _detector(obj, False, o["use_colour"], o["texture_models"])
     if o["up"] is not None or o["front"] is not None:
         return detect(o["up"], o["front"])
     found = detect()
-    if o["use_axis_hint"]:
-        up, front = _local_direction(obj, _BLENDER_UP), _local_direction(obj, _BLENDER_FRONT)
-        frame = found["frame"]
-        if (_angle(frame["up"], up) < _HINT_AGREEMENT_DEGREES
-                and _angle(frame["front"], front) < _HINT_AGREEMENT_DEGREES):
-            found = detect(up, front)
-    return found
+    hint = _blender_axes_hint(obj, found["frame"]) if o["use_axis_hint"] else None
+    return detect(*hint) if hint is not None else found
 
 
 def _options(options):
@@ -195,11 +208,14 @@ def _arkit():
 
 
 def _stored_detection(detection):
-    """What a rebuild needs of a detection: the landmark positions and the head frame."""
+    """What a rebuild needs of a detection: the landmark positions and the
+    head frame; and what the user must still be told after it: why
+    landmarks are missing, why a material gave no colour."""
     return {"landmarks": {n: (None if lm is None else {"xyz": list(lm["xyz"])})
                           for n, lm in detection["landmarks"].items()},
             "frame": {k: detection["frame"][k] for k in ("left", "up", "front", "nose_tip", "width", "up_from")
-                      if k in detection["frame"]}}
+                      if k in detection["frame"]},
+            "reasons": dict(detection.get("reasons", {})), "colour_notes": list(detection.get("colour_notes", []))}
 
 
 def _build(obj, o, detection, scene, progress, timings):
@@ -227,8 +243,15 @@ def _summary(obj, native_rig, made, timings):
     return {"object": obj.name, "muscles": len(made["muscles"]), "shape_keys": len(made["shape_keys"]),
             "arkit_keys": len(made["arkit_keys"]), "presets": made["controls"].get("preset", []),
             "controller": controller(obj).name, "notes": made["notes"],
-            "axes_from": made["detection"]["frame"].get("up_from"),
+            "axes_from": made["detection"]["frame"].get("up_from"), "reasons": _missing(made["detection"]),
             "landmarks": {n: lm for n, lm in native_rig.landmarks.items()}, "timings_ms": timings}
+
+
+def _missing(detection):
+    """{name: why} of the landmarks the detection has no position for (a
+    rebuild's markers may have given some)."""
+    reasons = detection.get("reasons", {})
+    return {n: reasons.get(n, "not found") for n, lm in detection["landmarks"].items() if lm is None}
 
 
 def _undoable(obj, work):
@@ -255,8 +278,10 @@ def auto_rig(obj, scene=None, progress=None, **options):
     FaceRig_<head>_<preset>; landmark markers in "FaceRig Landmarks".
     progress: optional callable(fraction 0..1). Returns a summary dict
     {"object", "muscles", "shape_keys", "arkit_keys", "presets", "controller",
-    "notes", "axes_from" ("hint": Blender's or the given axes, "detected"),
-    "landmarks", "timings_ms"}.
+    "notes" (also why a material gave no colour), "axes_from" ("hint":
+    Blender's or the given axes, "detected"), "landmarks" (those the rig was
+    placed from, detected or estimated), "reasons" ({name: why} of the
+    landmarks the detector did not find), "timings_ms"}.
     """
     o = _options(options)
     _check_head(obj)

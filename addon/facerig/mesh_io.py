@@ -7,6 +7,7 @@ object or its mesh: the triangulation comes from the mesh's loop triangles
 own (its Basis shape key when it has one; modifiers are not applied: the rig
 is built on the base mesh).
 """
+import os
 import re
 
 import numpy as np
@@ -125,13 +126,26 @@ def _base_color_image(material):
     return next((n.image for n in nodes if n.type == 'TEX_IMAGE' and n.image is not None), None)
 
 
+# Images with more texels than this are read by the core from their file
+# when Blender holds them as that file says: Blender's float pixels of a 16k
+# image take 4 GB, and a copy as many again, where the core keeps 768 MB.
+FROM_FILE_TEXELS = 4096 * 4096
+# What the core's decoder (stb_image) reads as Blender does: 8-bit sRGB
+# values (not HDR, EXR or TIFF).
+_CORE_READS = {".png", ".jpg", ".jpeg", ".tga", ".bmp", ".psd", ".gif", ".ppm", ".pgm", ".pnm"}
+
+
 def _image_pixels(image):
     """An image as the core takes it: an (H, W, 4) float32 array with rows
     from the top (Blender stores the bottom row first), or the file path for
-    UDIM tiles (the core reads every tile), or None when it has no pixels."""
+    UDIM tiles (the core reads every tile) and for large unedited images on
+    disk, or None when it has no pixels."""
     if image.source == 'TILED':
         return _udim_path(image.filepath_from_user())
     w, h = image.size
+    path = _unchanged_file(image)
+    if path is not None and w * h > FROM_FILE_TEXELS:
+        return path
     channels = image.channels
     if w == 0 or h == 0 or len(image.pixels) != w * h * channels:
         return None
@@ -141,6 +155,17 @@ def _image_pixels(image):
     if channels == 1:
         px = np.repeat(px, 3, axis=2)
     return np.ascontiguousarray(px[..., :4] if channels >= 3 else px[..., :3])
+
+
+def _unchanged_file(image):
+    """The file an image shows, when Blender holds it just as the file says
+    (not packed, painted, generated or scaled) and the core can decode it."""
+    if image.source != 'FILE' or image.packed_file is not None or image.is_dirty:
+        return None
+    path = image.filepath_from_user()
+    if os.path.splitext(path)[1].lower() not in _CORE_READS or not os.path.isfile(path):
+        return None
+    return path
 
 
 def _udim_path(path):

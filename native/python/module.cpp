@@ -1,5 +1,8 @@
 // facerig_native: the core for Python (Blender's). Thin by design: numpy
 // arrays in, plain dicts and numpy arrays out, the same JSON shape as the CLI.
+#include <algorithm>
+#include <type_traits>
+
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -38,23 +41,35 @@ Mesh mesh_from_arrays(const DoubleArray& vertices, const IntArray& triangles, co
   return m;
 }
 
+// The texels of an (H, W, 3 or 4) array as the Image's bytes (alpha is
+// ignored); float values 0-1 are rounded to the nearest 1/255, clamped (a
+// NaN counts as 0).
+template <class T>
+void copy_texels(const py::array& array, Image& image, size_t channels) {
+  const auto values = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(array);
+  const T* src = values.data();
+  const size_t pixels = image.rgb.size() / 3;
+  for (size_t p = 0; p < pixels; ++p)
+    for (size_t c = 0; c < 3; ++c) {
+      const T v = src[channels * p + c];
+      if constexpr (std::is_same_v<T, uint8_t>) image.rgb[3 * p + c] = v;
+      else image.rgb[3 * p + c] = v > 0 ? static_cast<uint8_t>(std::min(v, T(1)) * 255 + T(0.5)) : 0;
+    }
+}
+
 // An image from numpy: (H, W, 3 or 4), rows from the top, uint8 0-255 or
 // float 0-1 (alpha is ignored).
 Image image_from_array(const py::array& array) {
   if (array.ndim() != 3 || (array.shape(2) != 3 && array.shape(2) != 4))
     throw InputError("an image must be an (H, W, 3) or (H, W, 4) array");
-  const bool bytes = array.dtype().is(py::dtype::of<uint8_t>());
-  const auto values = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(array);
   Image image;
   image.height = static_cast<int>(array.shape(0));
   image.width = static_cast<int>(array.shape(1));
   const size_t channels = array.shape(2), pixels = static_cast<size_t>(image.width) * image.height;
   if (pixels == 0) throw InputError("an image must have at least one pixel");
   image.rgb.resize(pixels * 3);
-  const float* src = values.data();
-  const float scale = bytes ? 1.0f / 255.0f : 1.0f;
-  for (size_t p = 0; p < pixels; ++p)
-    for (size_t c = 0; c < 3; ++c) image.rgb[3 * p + c] = src[channels * p + c] * scale;
+  if (array.dtype().is(py::dtype::of<uint8_t>())) copy_texels<uint8_t>(array, image, channels);
+  else copy_texels<float>(array, image, channels);
   return image;
 }
 
@@ -75,7 +90,7 @@ Texture texture_from_python(const py::handle& item) {
 
 py::array_t<float> image_to_array(const Image& image) {
   py::array_t<float> out({image.height, image.width, 3});
-  std::copy(image.rgb.begin(), image.rgb.end(), out.mutable_data());
+  std::transform(image.rgb.begin(), image.rgb.end(), out.mutable_data(), [](uint8_t c) { return c / 255.0f; });
   return out;
 }
 

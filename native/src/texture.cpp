@@ -35,9 +35,9 @@ Vec3 sample_bilinear(const Image& image, double u, double v) {
   const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
   const double fx = x - x0, fy = y - y0;
   auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
-  auto texel = [&](int i, int j) {
-    const float* p = &image.rgb[3 * (static_cast<size_t>(wrap(j, image.height)) * image.width + wrap(i, image.width))];
-    return Vec3(p[0], p[1], p[2]);
+  auto texel = [&](int i, int j) -> Vec3 {
+    const uint8_t* p = &image.rgb[3 * (static_cast<size_t>(wrap(j, image.height)) * image.width + wrap(i, image.width))];
+    return Vec3(double(p[0]), double(p[1]), double(p[2])) / 255.0;
   };
   return (1 - fy) * ((1 - fx) * texel(x0, y0) + fx * texel(x0 + 1, y0)) +
          fy * ((1 - fx) * texel(x0, y0 + 1) + fx * texel(x0 + 1, y0 + 1));
@@ -64,8 +64,7 @@ Image load_image(const std::string& path) {
   Image image;
   image.width = w;
   image.height = h;
-  image.rgb.resize(static_cast<size_t>(w) * h * 3);
-  std::transform(data, data + image.rgb.size(), image.rgb.begin(), [](stbi_uc c) { return c / 255.0f; });
+  image.rgb.assign(data, data + static_cast<size_t>(w) * h * 3);
   stbi_image_free(data);
   return image;
 }

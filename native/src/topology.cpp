@@ -57,10 +57,16 @@ std::vector<signed char> counted_triangles(const Mesh& mesh, const std::vector<i
     const std::array<int, 3> c = sorted_corners(mesh, rep, t);
     const Vec3 p0 = mesh.vertices.row(mesh.triangles(t, 0)), p1 = mesh.vertices.row(mesh.triangles(t, 1)),
                p2 = mesh.vertices.row(mesh.triangles(t, 2));
-    const double longest = std::max({(p1 - p0).squaredNorm(), (p2 - p0).squaredNorm(), (p2 - p1).squaredNorm()});
-    // Relative to the longest edge, so at any scale; 1e-10 is far below any
-    // real sliver and above the rounding of a midpoint placed on an edge.
-    if (c[0] == c[1] || c[1] == c[2] || (p1 - p0).cross(p2 - p0).norm() <= 1e-10 * longest) counted[t] = 0;
+    const double edge = std::sqrt(std::max({(p1 - p0).squaredNorm(), (p2 - p0).squaredNorm(), (p2 - p1).squaredNorm()}));
+    const double magnitude = std::max({p0.cwiseAbs().maxCoeff(), p1.cwiseAbs().maxCoeff(), p2.cwiseAbs().maxCoeff()});
+    // No area: the height over its longest edge is below what rounding
+    // leaves of a corner placed on that edge. 1e-10 of the edge covers doubles;
+    // 1e-6 of the coordinates' size covers files written in single
+    // precision (Blender keeps floats: a midpoint lands about 1e-7 of its
+    // coordinates off its edge, and such slivers counted as triangles moved
+    // an eye corner by 13 % IOD). Either is far below any real triangle.
+    const double height = edge > 0 ? (p1 - p0).cross(p2 - p0).norm() / edge : 0.0;
+    if (c[0] == c[1] || c[1] == c[2] || !(height > std::max(1e-10 * edge, 1e-6 * magnitude))) counted[t] = 0;
     else ++start[static_cast<size_t>(c[0]) + 1];
   }
   // Duplicates: bucketed by their lowest corner (a counting sort), each

@@ -658,11 +658,11 @@ const std::vector<Case>& cases() {
                  expect_no_texture_landmarks(d);
                  std::cout << "    lip_upper_center: " << d.landmarks[Landmark::lip_upper_center].reason << "\n";
                })},
-      {"image_8192x8192",  // the photo enlarged 8 times: 768 MiB as the float RGB the core keeps
+      {"image_16384x16384",  // the photo enlarged 16 times: 768 MiB as the bytes the core keeps
        [] {
          if (!scan()) return no_scan();
          const Image& small = scan_textures().at(0).tiles.at(0).image;
-         constexpr int k = 8;
+         constexpr int k = 16;
          Image big;
          big.width = k * small.width;
          big.height = k * small.height;
@@ -673,7 +673,7 @@ const std::vector<Case>& cases() {
            for (int x = 0; x < big.width; ++x) {
              const Vec3 rgb = sample_bilinear(small, (x + 0.5) / big.width, 1.0 - (y + 0.5) / big.height);
              for (int c = 0; c < 3; ++c)
-               big.rgb[(static_cast<size_t>(y) * big.width + x) * 3 + c] = static_cast<float>(rgb[c]);
+               big.rgb[(static_cast<size_t>(y) * big.width + x) * 3 + c] = static_cast<uint8_t>(std::lround(255 * rgb[c]));
            }
          Input in = of_mesh(*scan());
          in.textures.resize(1);

@@ -107,13 +107,14 @@ Image solid(int w, int h, const Vec3& rgb) {
   Image im;
   im.width = w;
   im.height = h;
-  for (int i = 0; i < w * h; ++i) im.rgb.insert(im.rgb.end(), {float(rgb.x()), float(rgb.y()), float(rgb.z())});
+  auto byte = [](double c) { return static_cast<uint8_t>(std::lround(255 * c)); };
+  for (int i = 0; i < w * h; ++i) im.rgb.insert(im.rgb.end(), {byte(rgb.x()), byte(rgb.y()), byte(rgb.z())});
   return im;
 }
 
 TEST(Texture, BilinearBlendsNeighbouringTexelsAndWraps) {
   Image im = solid(2, 1, Vec3::Zero());
-  im.rgb[3] = im.rgb[4] = im.rgb[5] = 1.0f;  // left texel black, right white
+  im.rgb[3] = im.rgb[4] = im.rgb[5] = 255;  // left texel black, right white
   EXPECT_NEAR(sample_bilinear(im, 0.25, 0.5).x(), 0.0, 1e-6);  // texel centres
   EXPECT_NEAR(sample_bilinear(im, 0.75, 0.5).x(), 1.0, 1e-6);
   EXPECT_NEAR(sample_bilinear(im, 0.5, 0.5).x(), 0.5, 1e-6);
@@ -121,7 +122,7 @@ TEST(Texture, BilinearBlendsNeighbouringTexelsAndWraps) {
   EXPECT_NEAR(sample_bilinear(im, 1.25, 0.5).x(), 0.0, 1e-6);
   // v = 1 is the image's top row.
   Image tall = solid(1, 2, Vec3::Zero());
-  tall.rgb[0] = 1.0f;  // top row red
+  tall.rgb[0] = 255;  // top row red
   EXPECT_NEAR(sample_bilinear(tall, 0.5, 0.75).x(), 1.0, 1e-6);
   EXPECT_NEAR(sample_bilinear(tall, 0.5, 0.25).x(), 0.0, 1e-6);
 }
@@ -152,7 +153,7 @@ TEST(VertexColours, AVertexOnAUvSeamGetsTheMeanOfBothSides) {
   // One image, left half black, right half white; the first triangle maps to
   // the left half, the second to the right: vertices 1 and 2 sit on a seam.
   Image im = solid(2, 1, Vec3::Zero());
-  im.rgb[3] = im.rgb[4] = im.rgb[5] = 1.0f;
+  im.rgb[3] = im.rgb[4] = im.rgb[5] = 255;
   Mesh m = two_triangles();
   m.corner_uvs << 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.75, 0.5, 0.75, 0.5, 0.75, 0.5;
   m.triangle_material = {0, 0};
@@ -203,8 +204,8 @@ TEST(TextureTraining, LabelsComeFromAMaskImageOrAVertexList) {
   // Mask: left half red (lips), right half green (brows); the first
   // triangle's UVs sit on the left, the second's on the right.
   Image mask = solid(2, 1, {1, 0, 0});
-  mask.rgb[3] = 0.0f;
-  mask.rgb[4] = 1.0f;
+  mask.rgb[3] = 0;
+  mask.rgb[4] = 255;
   Mesh m = two_triangles();
   m.corner_uvs << 0.25, 0.5, 0.25, 0.5, 0.25, 0.5, 0.75, 0.5, 0.75, 0.5, 0.75, 0.5;
   std::vector<char> lips, brows;

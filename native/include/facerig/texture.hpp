@@ -1,5 +1,6 @@
 #pragma once
 // Images a material paints on the mesh, and looking colours up in them.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -7,11 +8,13 @@
 
 namespace facerig {
 
-// An RGB image, rows from the top, values 0..1 as stored (sRGB-encoded, as
-// the paper's colour space expects: no linearisation).
+// An RGB image, rows from the top, 8 bits a channel as stored (sRGB-encoded,
+// as the paper's colour space expects: no linearisation). Lookups return
+// 0..1. Bytes, not floats: a 16k x 16k texture takes 768 MB, not 3 GB, and
+// finer levels than 1/255 would not change a colour class.
 struct Image {
   int width = 0, height = 0;
-  std::vector<float> rgb;  // width * height * 3
+  std::vector<uint8_t> rgb;  // width * height * 3
 };
 
 // One material's image, or its UDIM tiles: tile 1001 covers UVs 0-1, 1002
