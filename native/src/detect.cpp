@@ -95,8 +95,9 @@ SurfaceAnalysis analyse_surface(const Mesh& mesh, const FrameOptions& options, T
   lap("topology");
   a.fields = compute_surface_fields(mesh, a.topology);
   lap("curvature");
-  a.skin = largest_part_mask(mesh, a.topology);
-  a.frame = detect_frame(mesh, a.topology, a.skin, options);
+  Skin skin = detect_skin_and_frame(mesh, a.topology, options);
+  a.skin = std::move(skin.mask);
+  a.frame = skin.frame;
   lap("frame");
   a.front = front_visible_skin(mesh, a.topology, a.skin, a.frame);
   lap("visibility");

@@ -52,14 +52,12 @@ class Face {
                    "beside the nose tip");
   }
   // A brow's inner end lies above its inner eye corner, give or take; one
-  // found nearer the midline than 0.6 of that corner's distance from it (faint
-  // photo brows whose colour runs together over the glabella) would leave the
-  // corrugator, whose origin lies beside the midline, too little to draw in
-  // (the Lee Perry-Smith scan's right brow, found at 0.55 of it, moved out in
-  // anger, pushed by the orbicularis oculi), so it counts as not found.
+  // found nearer the midline than a quarter of that corner's distance from it (faint
+  // photo brows whose colour runs together over the glabella) would put both
+  // corrugators on the midline, so it counts as not found.
   Vec3 brow_inner(int s) const {
     const Landmark k = s > 0 ? Landmark::brow_inner_L : Landmark::brow_inner_R;
-    const bool plausible = !l_[k].found || s * get(k).x() > 0.6 * s * eye_inner(s).x();
+    const bool plausible = !l_[k].found || s * get(k).x() > 0.25 * s * eye_inner(s).x();
     return or_else(k, eye_inner(s) + offset(s, 0, 0.08, 0.02),
                    plausible ? "above the inner eye corner" : "above the inner eye corner (the one found lies on the midline)",
                    !plausible);

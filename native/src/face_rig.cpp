@@ -49,7 +49,7 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
   FaceRig rig;
   rig.vertex_count = static_cast<int>(mesh.vertices.rows());
   const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
-  const std::vector<char> skin = largest_part_mask(mesh, topo);
+  const std::vector<char> skin = skin_of_frame(mesh, topo, frame);
   const double edge = median_edge_length(mesh, topo, skin);
   const ExactMirror mirror = exact_mirror(mesh, topo, skin, frame, edge);
   const Landmarks used = mirror.found ? mirror_averaged(landmarks, mirror) : landmarks;

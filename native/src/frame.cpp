@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <optional>
 
 #include "facerig/spatial_grid.hpp"
 #include "facerig/surface_samples.hpp"
@@ -156,12 +158,40 @@ int most_forward(const Mesh& mesh, const std::vector<int>& pts, const Vec3& fron
 
 }  // namespace
 
+std::vector<char> part_mask(const Topology& topo, int part) {
+  std::vector<char> mask(static_cast<size_t>(topo.vertex_count()));
+  for (int v = 0; v < topo.vertex_count(); ++v) mask[v] = topo.part[v] == part;
+  return mask;
+}
+
 std::vector<char> largest_part_mask(const Mesh& mesh, const Topology& topo) {
   const std::vector<double> area = part_areas(mesh, topo);
-  const int skin = static_cast<int>(std::max_element(area.begin(), area.end()) - area.begin());
-  std::vector<char> mask(static_cast<size_t>(topo.vertex_count()));
-  for (int v = 0; v < topo.vertex_count(); ++v) mask[v] = topo.part[v] == skin;
-  return mask;
+  return part_mask(topo, static_cast<int>(std::max_element(area.begin(), area.end()) - area.begin()));
+}
+
+Skin detect_skin_and_frame(const Mesh& mesh, const Topology& topo, const FrameOptions& options) {
+  const std::vector<double> area = part_areas(mesh, topo);
+  std::vector<int> parts(area.size());
+  std::iota(parts.begin(), parts.end(), 0);
+  std::stable_sort(parts.begin(), parts.end(), [&](int a, int b) { return area[a] > area[b]; });
+  std::optional<InputError> first;
+  for (size_t k = 0; k < parts.size() && k < 5; ++k) {
+    if (k > 0 && !(area[parts[k]] >= area[parts[0]] / 20)) break;
+    std::vector<char> mask = part_mask(topo, parts[k]);
+    try {
+      HeadFrame frame = detect_frame(mesh, topo, mask, options);
+      return {std::move(mask), std::move(frame)};
+    } catch (const InputError& e) {
+      if (!first) first = e;
+    }
+  }
+  throw *first;
+}
+
+std::vector<char> skin_of_frame(const Mesh& mesh, const Topology& topo, const HeadFrame& frame) {
+  Eigen::Index nearest = 0;
+  (mesh.vertices.rowwise() - frame.nose.transpose()).rowwise().squaredNorm().minCoeff(&nearest);
+  return part_mask(topo, topo.part[static_cast<size_t>(nearest)]);
 }
 
 HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
@@ -172,7 +202,7 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
                      " vertices on its largest part)");
   // Even samples: the mirror plane must not lean towards the denser half,
   // nor the nose search miss a coarse mask's nose.
-  const std::vector<Vec3> pts = sample_surface(mesh, skin, 12000, &topo.representative);
+  const std::vector<Vec3> pts = sample_surface(mesh, skin, 12000, &topo.winding);
   const MirrorPlane plane = find_mirror_plane(pts);
   double rms = 0;
   for (const Vec3& p : pts) rms += (p - plane.point).squaredNorm();

@@ -80,21 +80,31 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
   // Separate parts: a small one (a tooth) moves whole, with the jaw when
   // its centre lies under the cut (upper incisors reach below the lip line,
   // their centres do not); a large one (ICT's gums and tongue are one piece)
-  // is cut like the skin: its lower gums and tongue turn, its upper gums stay.
+  // is cut like the skin: its lower gums and tongue turn, its upper gums
+  // stay. A large part reaching outside the skin (a body, clothes, a ground
+  // plane that came with the head) is not in the mouth and stays still.
   std::vector<Eigen::AlignedBox3d> box(static_cast<size_t>(topo.part_count));
   std::vector<Vec3> centre(static_cast<size_t>(topo.part_count), Vec3::Zero());
   std::vector<int> count(static_cast<size_t>(topo.part_count), 0);
+  Eigen::AlignedBox3d skin_box;
   for (int v = 0; v < topo.vertex_count(); ++v) {
-    if (skin[v]) continue;
     const Vec3 p = mesh.vertices.row(v).transpose();
+    if (skin[v]) {
+      skin_box.extend(p);
+      continue;
+    }
     box[topo.part[v]].extend(p);
     centre[topo.part[v]] += p;
     ++count[topo.part[v]];
   }
   std::vector<double> part_weight(static_cast<size_t>(topo.part_count), -1);  // -1: cut vertex by vertex
-  for (int k = 0; k < topo.part_count; ++k)
-    if (count[k] && box[k].diagonal().norm() < kSmallPart * mouth_width)
+  for (int k = 0; k < topo.part_count; ++k) {
+    if (!count[k]) continue;
+    if (box[k].diagonal().norm() < kSmallPart * mouth_width)
       part_weight[k] = (centre[k] / count[k] - on_cut).dot(n) < 0 ? 1.0 : 0.0;
+    else if (!skin_box.contains(box[k]))
+      part_weight[k] = 0.0;
+  }
   for (int v = 0; v < topo.vertex_count(); ++v) {
     const Vec3 p = mesh.vertices.row(v).transpose();
     const double below = -(p - on_cut).dot(n);  // > 0 on the jaw's side

@@ -1,10 +1,9 @@
 #include "facerig/surface_samples.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
-#include <tuple>
+#include <numeric>
 
 namespace facerig {
 namespace {
@@ -20,69 +19,78 @@ uint64_t spread_bits(uint64_t x) {
   return x;
 }
 
-struct Triangle {
-  Vec3 centroid;
-  uint64_t morton;            // of its centroid in the masked triangles' box
-  std::array<int, 3> corner;  // sorted (welded) corner indices: ties, and the layout of its points
-  double share;               // its area, then its share of `count`
-};
+// The triangles in the order of a Morton curve over their centroids.
+std::vector<Eigen::Index> morton_order(const Mesh& mesh, std::vector<Eigen::Index> tris) {
+  auto centroid = [&](Eigen::Index t) {
+    return Vec3((mesh.vertices.row(mesh.triangles(t, 0)) + mesh.vertices.row(mesh.triangles(t, 1)) +
+                 mesh.vertices.row(mesh.triangles(t, 2))).transpose() / 3);
+  };
+  Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
+  for (Eigen::Index t : tris) {
+    lo = lo.cwiseMin(centroid(t));
+    hi = hi.cwiseMax(centroid(t));
+  }
+  const double cells = double(1 << 21) - 1;
+  const Vec3 scale = (hi - lo).cwiseMax(Vec3::Constant(1e-300)).cwiseInverse() * cells;
+  std::vector<std::pair<uint64_t, Eigen::Index>> keyed;
+  keyed.reserve(tris.size());
+  for (Eigen::Index t : tris) {
+    const Vec3 q = ((centroid(t) - lo).cwiseProduct(scale)).cwiseMax(0.0).cwiseMin(cells);
+    keyed.emplace_back(spread_bits(uint64_t(q.x())) | spread_bits(uint64_t(q.y())) << 1 |
+                           spread_bits(uint64_t(q.z())) << 2, t);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (size_t k = 0; k < keyed.size(); ++k) tris[k] = keyed[k].second;
+  return tris;
+}
 
 }  // namespace
 
 std::vector<Vec3> sample_surface(const Mesh& mesh, const std::vector<char>& mask, int count,
-                                 const std::vector<int>* welded) {
+                                 const std::vector<signed char>* winding) {
   std::vector<Vec3> out;
   if (count <= 0) return out;
-  std::vector<Triangle> tris;
-  Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
+  std::vector<Eigen::Index> tris;
+  std::vector<double> area(static_cast<size_t>(mesh.triangles.rows()), 0.0);
   double total = 0;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    if (!mask[mesh.triangles(t, 0)]) continue;
-    std::array<int, 3> c{mesh.triangles(t, 0), mesh.triangles(t, 1), mesh.triangles(t, 2)};
-    const Vec3 a = mesh.vertices.row(c[0]), b = mesh.vertices.row(c[1]), d = mesh.vertices.row(c[2]);
-    const double area = 0.5 * (b - a).cross(d - a).norm();
-    if (!(area > 0) || !std::isfinite(area)) continue;
-    if (welded)  // copies of a vertex (UV seams, a triangle soup) count as one
-      for (int& i : c) i = (*welded)[static_cast<size_t>(i)];
-    std::sort(c.begin(), c.end());
-    tris.push_back({(a + b + d) / 3, 0, c, area});
-    total += area;
-    lo = lo.cwiseMin(tris.back().centroid);
-    hi = hi.cwiseMax(tris.back().centroid);
+    if (!mask[mesh.triangles(t, 0)] || (winding && !(*winding)[t])) continue;
+    const Vec3 a = mesh.vertices.row(mesh.triangles(t, 0)), b = mesh.vertices.row(mesh.triangles(t, 1)),
+               c = mesh.vertices.row(mesh.triangles(t, 2));
+    area[t] = 0.5 * (b - a).cross(c - a).norm();
+    if (!(area[t] > 0) || !std::isfinite(area[t])) continue;
+    total += area[t];
+    tris.push_back(t);
   }
   if (!(total > 0)) return out;
-  // Systematic sampling (each share added to a running carry, a point per
-  // whole unit) spreads the points evenly along the order it walks, and the
-  // mirror plane and nose search are only as steady as that evenness. The
-  // walk follows a Morton curve over the centroids, not the file's order: the
-  // points then depend on the surface alone (flipped faces, quads fanned
-  // another way, triangles reordered give the same ones), and the stride of
-  // a fine mesh cannot fall in step with the file's order (a 1.3M-vertex
-  // subdivided scan listed by place inside each parent triangle got its
-  // points bunched and was refused with "no nose found").
-  const double cells = double(1 << 21) - 1;
-  const Vec3 scale = (hi - lo).cwiseMax(Vec3::Constant(1e-300)).cwiseInverse() * cells;
-  for (Triangle& tri : tris) {
-    const Vec3 q = ((tri.centroid - lo).cwiseProduct(scale)).cwiseMax(0.0).cwiseMin(cells);
-    tri.morton = spread_bits(uint64_t(q.x())) | spread_bits(uint64_t(q.y())) << 1 | spread_bits(uint64_t(q.z())) << 2;
-    tri.share /= total / count;
-  }
-  std::sort(tris.begin(), tris.end(), [](const Triangle& x, const Triangle& y) {
-    return std::tie(x.morton, x.corner) < std::tie(y.morton, y.corner);
-  });
+  // Systematic sampling: each share added to a running carry, a point per
+  // whole unit, so the points spread evenly along the walk; the mirror plane
+  // and nose search are only as steady as that evenness. The walk follows
+  // the file's order, which is spatially coherent in the files we know and
+  // which the detector's constants were chosen with (a Morton walk instead
+  // was as accurate on average but turned one unseen head's front by 19
+  // degrees onto its lips). Only where triangles are far finer than the
+  // points (each getting under an eighth of one) does the walk follow a
+  // Morton curve: there a stride in step with the file's order bunched the
+  // points (a 1.3M-vertex subdivided scan listed by place inside each
+  // parent triangle was refused with "no nose found").
+  if (tris.size() > 8 * static_cast<size_t>(count)) tris = morton_order(mesh, std::move(tris));
   out.reserve(static_cast<size_t>(count) + 16);
   double carry = 0;
-  for (const Triangle& tri : tris) {
-    carry += tri.share;
+  for (Eigen::Index t : tris) {
+    carry += area[t] / total * count;
     const int n = static_cast<int>(carry);
     carry -= n;
-    const Vec3 a = mesh.vertices.row(tri.corner[0]), b = mesh.vertices.row(tri.corner[1]),
-               d = mesh.vertices.row(tri.corner[2]);
-    for (int i = 0; i < n; ++i) {
+    // A face wound against its neighbours (Topology::winding) is laid out
+    // as if wound with them, so a flipped face gives the points it gives unflipped.
+    const bool flipped = winding && (*winding)[t] < 0;
+    const Vec3 a = mesh.vertices.row(mesh.triangles(t, 0)), b = mesh.vertices.row(mesh.triangles(t, flipped ? 2 : 1)),
+               c = mesh.vertices.row(mesh.triangles(t, flipped ? 1 : 2));
+    for (int k = 0; k < n; ++k) {
       // Golden-ratio sequence folded into the triangle: even, repeatable.
-      double u = std::fmod((i + 0.5) / n, 1.0), v = std::fmod(0.5 + i * 0.6180339887498949, 1.0);
+      double u = std::fmod((k + 0.5) / n, 1.0), v = std::fmod(0.5 + k * 0.6180339887498949, 1.0);
       if (u + v > 1) { u = 1 - u; v = 1 - v; }
-      out.push_back(a + u * (b - a) + v * (d - a));
+      out.push_back(a + u * (b - a) + v * (c - a));
     }
   }
   return out;

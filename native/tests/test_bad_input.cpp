@@ -37,6 +37,7 @@ struct Input {
   std::vector<Texture> textures;
   std::vector<std::string> problems;  // what loading the images reported (warnings for the user)
   std::string skip;                   // the case cannot run here: why
+  Eigen::Index still_from = -1;       // vertices from this one on are not the head's: no pose may move them
 };
 
 // The scan (triangles, UVs, a 1024x1024 photo texture), or null.
@@ -601,6 +602,31 @@ const std::vector<Case>& cases() {
                    }
                })},
 
+      {"body_below_as_separate_parts",  // a torso larger than the head under it, and two arms, not touching
+       [] {
+         if (!scan()) return no_scan();
+         const HeadFrame& f = scan_frame();
+         // An ellipsoid with semi-axes (across, along up, along front) in head widths.
+         auto limb = [&](const Vec3& centre, const Vec3& axes) {
+           Mesh m = icosphere(1.0, 5);
+           for (Eigen::Index v = 0; v < m.vertices.rows(); ++v) {
+             const Vec3 p = m.vertices.row(v).transpose();
+             m.vertices.row(v) = (f.nose + f.width * (centre.x() * f.left + centre.y() * f.up + centre.z() * f.front +
+                                                      axes.x() * p.x() * f.left + axes.y() * p.y() * f.up +
+                                                      axes.z() * p.z() * f.front))
+                                     .transpose();
+           }
+           return m;
+         };
+         Mesh body = combine(*scan(), limb({0, -3.2, -0.5}, {1.3, 2.3, 0.7}));
+         body = combine(body, limb({1.9, -3.3, -0.5}, {0.35, 2.0, 0.35}));
+         Input in = of_mesh(combine(body, limb({-1.9, -3.3, -0.5}, {0.35, 2.0, 0.35})));
+         in.still_from = scan()->vertices.rows();
+         return in;
+       },
+       detects("the head's landmarks (the torso, the largest part, has no face); the body never moves",
+               like_clean(1e-9))},
+
       // Colour: UVs, images, files.
       {"textured_clean", [] {
          if (!scan()) return no_scan();
@@ -731,6 +757,10 @@ TEST_P(BadInput, ClearErrorOrCorrectResult) {
   const double moved = (posed - in.mesh.vertices).rowwise().norm().maxCoeff();
   EXPECT_GT(moved, 0.0);
   EXPECT_LT(moved, 0.5 * d->analysis.frame.width);
+  if (in.still_from >= 0) {
+    const Eigen::Index rest = in.mesh.vertices.rows() - in.still_from;
+    EXPECT_EQ((posed.bottomRows(rest) - in.mesh.vertices.bottomRows(rest)).cwiseAbs().maxCoeff(), 0.0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, BadInput, ::testing::ValuesIn(cases()),

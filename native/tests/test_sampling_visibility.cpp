@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "facerig/surface_samples.hpp"
+#include "facerig/topology.hpp"
 #include "facerig/visibility.hpp"
 #include "test_meshes.hpp"
 
@@ -33,20 +34,32 @@ TEST(SurfaceSamples, CountAndPlacement) {
   EXPECT_EQ(sample_surface(m, all, 5000), s);
 }
 
-TEST(SurfaceSamples, TheOrderAndWindingOfTheTrianglesDoNotMatter) {
-  // Reversed order and every other triangle flipped: the very same points,
-  // in the same order. Fine triangles (1.2 shares each) listed in any
-  // order keep the count right too.
+TEST(SurfaceSamples, FlippedFacesGiveThePointsTheyGiveUnflipped) {
+  // Every third triangle wound the other way: with the topology's winding,
+  // the very same points in the same order.
   const Mesh m = icosphere(2.0, 4);
   const std::vector<char> all(m.vertices.rows(), 1);
   Mesh r = m;
-  for (Eigen::Index k = 0; k < m.triangles.rows(); ++k) {
-    r.triangles.row(k) = m.triangles.row(m.triangles.rows() - 1 - k);
-    if (k % 2) std::swap(r.triangles(k, 1), r.triangles(k, 2));
-  }
-  const std::vector<Vec3> s = sample_surface(m, all, 6000);
-  EXPECT_EQ(sample_surface(r, all, 6000), s);
-  EXPECT_NEAR(static_cast<double>(s.size()), 6000.0, 1.0);
+  for (Eigen::Index k = 0; k < m.triangles.rows(); k += 3) std::swap(r.triangles(k, 1), r.triangles(k, 2));
+  const Topology topo = build_topology(r, default_weld_tolerance(r));
+  EXPECT_EQ(sample_surface(r, all, 6000, &topo.winding), sample_surface(m, all, 6000));
+  EXPECT_NE(sample_surface(r, all, 6000), sample_surface(m, all, 6000));  // without it they differ
+}
+
+TEST(SurfaceSamples, FineMeshesDoNotDependOnTheTrianglesOrder) {
+  // 5120 triangles for 500 points (over 8 triangles a point): the walk
+  // follows a Morton curve, so the triangles listed backwards give the
+  // same points, spread as evenly (each octant about an eighth).
+  const Mesh m = icosphere(2.0, 4);
+  const std::vector<char> all(m.vertices.rows(), 1);
+  Mesh r = m;
+  for (Eigen::Index k = 0; k < m.triangles.rows(); ++k) r.triangles.row(k) = m.triangles.row(m.triangles.rows() - 1 - k);
+  const std::vector<Vec3> s = sample_surface(m, all, 500);
+  EXPECT_EQ(sample_surface(r, all, 500), s);
+  EXPECT_NEAR(static_cast<double>(s.size()), 500.0, 1.0);
+  int octant = 0;
+  for (const Vec3& p : s) octant += p.x() > 0 && p.y() > 0 && p.z() > 0;
+  EXPECT_NEAR(octant / double(s.size()), 0.125, 0.03);
 }
 
 TEST(SurfaceSamples, MaskSelectsTriangles) {

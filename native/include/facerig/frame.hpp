@@ -35,6 +35,22 @@ struct HeadFrame {
 // tongue and lashes are usually separate parts and so are left out.
 std::vector<char> largest_part_mask(const Mesh& mesh, const Topology& topo);
 
+// The skin and its frame: the largest part when it has a face; else the
+// next largest parts (down to a twentieth of its area, four at most) are
+// tried in turn, so a head that comes with a larger body, clothes or a
+// ground plane as separate parts is still found. Throws the largest part's
+// InputError when none has a face.
+struct Skin {
+  std::vector<char> mask;
+  HeadFrame frame;
+};
+Skin detect_skin_and_frame(const Mesh& mesh, const Topology& topo, const FrameOptions& options);
+
+// The skin a frame was found on: the part holding the vertex nearest its
+// nose tip (what build_face_rig and a rig read back use, so that they work
+// on the part detection chose).
+std::vector<char> skin_of_frame(const Mesh& mesh, const Topology& topo, const HeadFrame& frame);
+
 // Left is the normal of the skin's mirror plane (fixing roll and yaw). The
 // nose is the point that stands out most along some direction in that plane;
 // front is then the mean normal of the face around it (steadier than the

@@ -9,11 +9,11 @@ namespace facerig {
 
 // About `count` points on the triangles whose first corner has mask != 0,
 // each triangle getting a share proportional to its area (deterministic:
-// stratified barycentric points, each share rounded by a fixed hash of the
-// triangle's corner indices, so the points do not depend on the order or
-// winding of the triangles). welded, when given (Topology::representative),
-// names each corner by its welded vertex, so copies of a vertex count as one.
+// stratified barycentric points, the remainder carried to the next triangle
+// in the file's order, or along a Morton curve for meshes much finer than
+// the points). winding, when given (Topology::winding), leaves out the
+// triangles it marks 0 and lays flipped ones out as if unflipped.
 std::vector<Vec3> sample_surface(const Mesh& mesh, const std::vector<char>& mask, int count,
-                                 const std::vector<int>* welded = nullptr);
+                                 const std::vector<signed char>* winding = nullptr);
 
 }  // namespace facerig
