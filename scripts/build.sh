@@ -9,11 +9,8 @@
 # FACERIG_CMAKE_ARGS (extra cmake configure arguments).
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$ROOT"
-BUILD_DIR="${FACERIG_BUILD_DIR:-build}"
-[[ "$BUILD_DIR" == /* ]] || BUILD_DIR="$ROOT/$BUILD_DIR"
-JOBS="${FACERIG_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+BUILD_DIR="$(in_root "${FACERIG_BUILD_DIR:-build}")"
 BLENDER="${BLENDER:-blender}"
 
 die() { echo "build: error: $*" >&2; exit 1; }

@@ -11,10 +11,8 @@
 # Environment: FACERIG_BUILD_DIR (default: build), BLENDER (default: blender).
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$ROOT"
-BUILD_DIR="${FACERIG_BUILD_DIR:-build}"
-[[ "$BUILD_DIR" == /* ]] || BUILD_DIR="$ROOT/$BUILD_DIR"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+BUILD_DIR="$(in_root "${FACERIG_BUILD_DIR:-build}")"
 export FACERIG_BUILD_DIR="$BUILD_DIR"
 BLENDER="${BLENDER:-blender}"
 SYSTEM_PYTHON=/usr/bin/python3

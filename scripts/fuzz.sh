@@ -23,11 +23,8 @@
 # root), FACERIG_JOBS (build jobs; default: the number of cores).
 set -uo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$ROOT" || exit 1
-BUILD_DIR="${FACERIG_FUZZ_DIR:-build-fuzz}"
-[[ "$BUILD_DIR" == /* ]] || BUILD_DIR="$ROOT/$BUILD_DIR"
-JOBS="${FACERIG_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+BUILD_DIR="$(in_root "${FACERIG_FUZZ_DIR:-build-fuzz}")"
 SECONDS_PER_TARGET="${1:-30}"
 shift $(($# > 0 ? 1 : 0))
 TARGETS=("$@")

@@ -10,10 +10,8 @@
 # Environment: FACERIG_BUILD_DIR (default: build, relative to the repo root).
 set -euo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$ROOT"
-BUILD_DIR="${FACERIG_BUILD_DIR:-build}"
-[[ "$BUILD_DIR" == /* ]] || BUILD_DIR="$ROOT/$BUILD_DIR"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+BUILD_DIR="$(in_root "${FACERIG_BUILD_DIR:-build}")"
 ADDON_DIR="$ROOT/addon/facerig"
 DATA_DIR="$ROOT/native/data"
 DATA_FILES=(presets.json arkit.json)

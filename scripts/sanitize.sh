@@ -12,11 +12,8 @@
 # JUnit results: $FACERIG_ASAN_DIR/test-logs/ctest.xml (scripts/test.sh counts them).
 set -uo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$ROOT" || exit 1
-BUILD_DIR="${FACERIG_ASAN_DIR:-build-asan}"
-[[ "$BUILD_DIR" == /* ]] || BUILD_DIR="$ROOT/$BUILD_DIR"
-JOBS="${FACERIG_JOBS:-$(nproc 2>/dev/null || echo 2)}"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+BUILD_DIR="$(in_root "${FACERIG_ASAN_DIR:-build-asan}")"
 JUNIT="$BUILD_DIR/test-logs/ctest.xml"
 
 die() { echo "sanitize: error: $*" >&2; exit 1; }

@@ -13,10 +13,8 @@
 # Tests that need ../shared skip (and are counted as skipped) when it is absent.
 set -uo pipefail
 
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$ROOT" || exit 1
-BUILD_DIR="${FACERIG_BUILD_DIR:-build}"
-[[ "$BUILD_DIR" == /* ]] || BUILD_DIR="$ROOT/$BUILD_DIR"
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+BUILD_DIR="$(in_root "${FACERIG_BUILD_DIR:-build}")"
 export FACERIG_BUILD_DIR="$BUILD_DIR"
 BLENDER="${BLENDER:-blender}"
 SYSTEM_PYTHON=/usr/bin/python3
@@ -99,8 +97,7 @@ fi
 t_sanitize=$SECONDS
 echo
 echo "test: === C++ tests under ASan and UBSan (scripts/sanitize.sh) ==="
-ASAN_DIR="${FACERIG_ASAN_DIR:-build-asan}"
-[[ "$ASAN_DIR" == /* ]] || ASAN_DIR="$ROOT/$ASAN_DIR"
+ASAN_DIR="$(in_root "${FACERIG_ASAN_DIR:-build-asan}")"
 FACERIG_ASAN_DIR="$ASAN_DIR" ./scripts/sanitize.sh </dev/null 2>&1 | tee "$LOG_DIR/sanitize.log"
 san_rc=${PIPESTATUS[0]}
 # (sanitize.sh removes the last results first: a failed build leaves none, one failure.)

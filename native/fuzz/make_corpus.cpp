@@ -16,6 +16,7 @@
 #include <string>
 
 #include "fuzz_arrays.hpp"
+#include "test_ball_face.hpp"
 #include "test_meshes.hpp"
 
 namespace {
@@ -49,30 +50,11 @@ Mesh face_ball() {
   return m;
 }
 
-Vec3 on_ball(double x, double y) { return {x, y, std::sqrt(64 - x * x - y * y)}; }
-
-// The rig tests' ball (test_face_rig.cpp), coarser: radius 8, a small lash
-// ball on the left eye's lid, landmarks in mirrored pairs on the front.
+// The rig tests' face on a ball (test_ball_face.hpp).
 fuzz::RigInputs ball_landmarks() {
   fuzz::RigInputs r;
-  r.frame.width = 16;
-  r.frame.nose = Vec3(0, 0, 8);
-  auto set = [&](Landmark k, const Vec3& p) {
-    r.landmarks[k].found = true;
-    r.landmarks[k].position = p;
-  };
-  const std::pair<Landmark, Vec3> left[] = {
-      {Landmark::mouth_corner_L, on_ball(2.4, -3.4)}, {Landmark::eye_outer_L, on_ball(4.0, 2.0)},
-      {Landmark::eye_inner_L, on_ball(1.4, 2.0)},     {Landmark::nose_wing_L, on_ball(1.4, -0.8)},
-      {Landmark::ear_root_L, {7.8, 0.3, -1.5}},       {Landmark::jaw_hinge_L, {7.2, -1.5, -1.5}},
-      {Landmark::brow_inner_L, on_ball(1.3, 3.2)},    {Landmark::brow_outer_L, on_ball(4.4, 3.3)}};
-  for (const auto& [k, p] : left) {
-    set(k, p);
-    set(static_cast<Landmark>(static_cast<int>(k) + 1), Vec3(-p.x(), p.y(), p.z()));
-  }
-  set(Landmark::nose_tip, Vec3(0, 0, 8));
-  set(Landmark::lip_upper_center, on_ball(0, -3.0));
-  set(Landmark::lip_lower_center, on_ball(0, -3.9));
+  r.frame = testing::ball_face_frame();
+  r.landmarks = testing::ball_face_landmarks();
   return r;
 }
 
@@ -146,7 +128,7 @@ int main(int argc, char** argv) {
   }
 
   const Mesh ball = testing::combine(testing::icosphere(8.0, 2),
-                                     testing::icosphere(0.15, 1, on_ball(2.5, 2.2) * (8.1 / 8.0)));
+                                     testing::icosphere(0.15, 1, testing::on_ball(2.5, 2.2) * (8.1 / 8.0)));
   const fuzz::RigInputs on_ball_inputs = ball_landmarks();
   const std::string rig_bytes = fuzz::encode_mesh(ball, false) + fuzz::encode_rig_inputs(on_ball_inputs, ball) +
                                 fuzz::encode_pose(some_pose());

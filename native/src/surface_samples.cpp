@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
+#include <utility>
 
 namespace facerig {
 namespace {
@@ -21,23 +21,23 @@ uint64_t spread_bits(uint64_t x) {
 
 // The triangles in the order of a Morton curve over their centroids.
 std::vector<Eigen::Index> morton_order(const Mesh& mesh, std::vector<Eigen::Index> tris) {
-  auto centroid = [&](Eigen::Index t) {
-    return Vec3((mesh.vertices.row(mesh.triangles(t, 0)) + mesh.vertices.row(mesh.triangles(t, 1)) +
-                 mesh.vertices.row(mesh.triangles(t, 2))).transpose() / 3);
-  };
+  std::vector<Vec3> centroid(tris.size());
   Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
-  for (Eigen::Index t : tris) {
-    lo = lo.cwiseMin(centroid(t));
-    hi = hi.cwiseMax(centroid(t));
+  for (size_t k = 0; k < tris.size(); ++k) {
+    const Eigen::Index t = tris[k];
+    centroid[k] = (mesh.vertices.row(mesh.triangles(t, 0)) + mesh.vertices.row(mesh.triangles(t, 1)) +
+                   mesh.vertices.row(mesh.triangles(t, 2))).transpose() / 3;
+    lo = lo.cwiseMin(centroid[k]);
+    hi = hi.cwiseMax(centroid[k]);
   }
   const double cells = double(1 << 21) - 1;
   const Vec3 scale = (hi - lo).cwiseMax(Vec3::Constant(1e-300)).cwiseInverse() * cells;
   std::vector<std::pair<uint64_t, Eigen::Index>> keyed;
   keyed.reserve(tris.size());
-  for (Eigen::Index t : tris) {
-    const Vec3 q = ((centroid(t) - lo).cwiseProduct(scale)).cwiseMax(0.0).cwiseMin(cells);
+  for (size_t k = 0; k < tris.size(); ++k) {
+    const Vec3 q = ((centroid[k] - lo).cwiseProduct(scale)).cwiseMax(0.0).cwiseMin(cells);
     keyed.emplace_back(spread_bits(uint64_t(q.x())) | spread_bits(uint64_t(q.y())) << 1 |
-                           spread_bits(uint64_t(q.z())) << 2, t);
+                           spread_bits(uint64_t(q.z())) << 2, tris[k]);
   }
   std::sort(keyed.begin(), keyed.end());
   for (size_t k = 0; k < keyed.size(); ++k) tris[k] = keyed[k].second;

@@ -302,17 +302,8 @@ Check textured_near_reference(double tolerance) {
   return [=](const Input&, const Detection& d) {
     EXPECT_EQ(d.colours.source, "texture");
     const double worst = expect_same_landmarks(d, clean_textured(), tolerance);
-    const Reference ref = load_reference(kLee);
     double texture = 0;
-    for (int i = kGeometricCount; i < kLandmarkCount; ++i) {
-      const Landmark l = static_cast<Landmark>(i);
-      const LandmarkPoint& p = d.landmarks[l];
-      ASSERT_TRUE(p.found) << landmark_name(l) << ": " << p.reason;
-      const bool brow = i <= static_cast<int>(Landmark::brow_outer_R);
-      const double nme = (p.position - *ref[l]).norm() / ref.iod();
-      texture = std::max(texture, nme);
-      EXPECT_LT(nme, brow ? 0.15 : 0.08) << landmark_name(l) << " off the reference by " << 100 * nme << " % IOD";
-    }
+    expect_texture_landmarks_near(d, load_reference(kLee), &texture);
     std::cout << "    shape landmarks off by up to " << 100 * worst << " % IOD; texture ones up to " << 100 * texture
               << " % IOD off the reference\n";
   };

@@ -236,13 +236,10 @@ TEST(LeePerrySmithTextured, TextureLandmarksNearTheReference) {
   const Detection d = detect_landmarks(mesh, {}, textures);
   EXPECT_EQ(d.colours.source, "texture");
   const Reference ref = load_reference(kLee);
+  expect_texture_landmarks_near(d, ref);
   for (int i = kGeometricCount; i < kLandmarkCount; ++i) {
+    const LandmarkPoint& p = d.landmarks.points[i];
     const Landmark l = static_cast<Landmark>(i);
-    const LandmarkPoint& p = d.landmarks[l];
-    ASSERT_TRUE(p.found) << landmark_name(l) << ": " << p.reason;
-    const bool brow = i <= static_cast<int>(Landmark::brow_outer_R);
-    const double nme = (p.position - *ref[l]).norm() / ref.iod();
-    EXPECT_LT(nme, brow ? 0.15 : 0.08) << landmark_name(l) << " off by " << 100 * nme << " % IOD";
     EXPECT_GT(p.confidence, 0.0) << landmark_name(l);
     EXPECT_LE(p.confidence, 1.0) << landmark_name(l);
   }

@@ -11,6 +11,7 @@
 #include "facerig/obj_writer.hpp"
 #include "facerig/presets.hpp"
 #include "facerig/rig_json.hpp"
+#include "test_ball_face.hpp"
 #include "test_files.hpp"
 #include "test_meshes.hpp"
 
@@ -26,32 +27,14 @@ struct Ball {
   int lash_first = 0;
 };
 
-Vec3 on_ball(double x, double y) { return {x, y, std::sqrt(64 - x * x - y * y)}; }
-
 Ball ball(double lean = 0.0) {
   Ball b;
   const Mesh head = icosphere(8.0, 4);
   const Mesh lash = icosphere(0.15, 1, on_ball(2.5, 2.2) * (8.1 / 8.0));
   b.lash_first = static_cast<int>(head.vertices.rows());
   b.mesh = combine(head, lash);
-  b.f.width = 16;
-  b.f.nose = Vec3(0, 0, 8);
-  auto set = [&](Landmark k, const Vec3& p) {
-    b.l[k].found = true;
-    b.l[k].position = p;
-  };
-  const std::pair<Landmark, Vec3> left[] = {
-      {Landmark::mouth_corner_L, on_ball(2.4, -3.4)}, {Landmark::eye_outer_L, on_ball(4.0, 2.0)},
-      {Landmark::eye_inner_L, on_ball(1.4, 2.0)},     {Landmark::nose_wing_L, on_ball(1.4, -0.8)},
-      {Landmark::ear_root_L, {7.8, 0.3, -1.5}},       {Landmark::jaw_hinge_L, {7.2, -1.5, -1.5}},
-      {Landmark::brow_inner_L, on_ball(1.3, 3.2)},    {Landmark::brow_outer_L, on_ball(4.4, 3.3)}};
-  for (const auto& [k, p] : left) {
-    set(k, p + Vec3(lean, 0, 0));
-    set(static_cast<Landmark>(static_cast<int>(k) + 1), Vec3(-p.x(), p.y(), p.z()));
-  }
-  set(Landmark::nose_tip, Vec3(0, 0, 8));
-  set(Landmark::lip_upper_center, on_ball(0, -3.0));
-  set(Landmark::lip_lower_center, on_ball(0, -3.9));
+  b.f = ball_face_frame();
+  b.l = ball_face_landmarks(lean);
   return b;
 }
 

@@ -3,6 +3,7 @@
 // once per test run (several tests share one detection of each pose).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <fstream>
 #include <map>
@@ -67,6 +68,21 @@ inline Reference load_reference(const Head& h) {
     r.xyz[static_cast<int>(*l)] = Vec3(x.at(0).get<double>(), x.at(1).get<double>(), x.at(2).get<double>());
   }
   return r;
+}
+
+// The bars the textured scan is held to: every texture landmark found,
+// lips within 8 % and brows within 15 % IOD of the reference. The largest
+// error goes to *worst when given.
+inline void expect_texture_landmarks_near(const Detection& d, const Reference& ref, double* worst = nullptr) {
+  for (int i = kGeometricCount; i < kLandmarkCount; ++i) {
+    const Landmark l = static_cast<Landmark>(i);
+    const LandmarkPoint& p = d.landmarks[l];
+    ASSERT_TRUE(p.found) << landmark_name(l) << ": " << p.reason;
+    const bool brow = i <= static_cast<int>(Landmark::brow_outer_R);
+    const double nme = (p.position - *ref[l]).norm() / ref.iod();
+    if (worst) *worst = std::max(*worst, nme);
+    EXPECT_LT(nme, brow ? 0.15 : 0.08) << landmark_name(l) << " off the reference by " << 100 * nme << " % IOD";
+  }
 }
 
 // Skips the calling test when the head's files are missing.
