@@ -106,7 +106,7 @@ int best_near(const SearchContext& ctx, const std::vector<int>& vertices, const 
   double best_value = 1e300;
   for (size_t i = 0; i < vertices.size(); ++i) {
     const Vec3 l = ctx.local(vertices[i]);
-    const double d = std::hypot(l.z() - at.x(), l.y() - at.y());
+    const double d = distance_2d(l.z() - at.x(), l.y() - at.y());
     const double value = score(i) + (d > snap ? 10 * (d - snap) : 0.0);
     if (value < best_value) { best_value = value; best = vertices[i]; }
   }

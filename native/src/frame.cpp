@@ -23,6 +23,15 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Which eighth of the circle (x, y) falls in, counted from the -x axis
+// anticlockwise: floor((atan2(y, x) + pi) / (pi / 4)), without the atan2,
+// which was a tenth of the frame's time.
+int octant(double x, double y) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (y < 0) return x < 0 ? (ay < ax ? 0 : 1) : (ax < ay ? 2 : 3);
+  return x >= 0 ? (ay < ax ? 4 : 5) : (ax < ay ? 6 : 7);
+}
+
 struct Protrusion {
   double score = -1;
   Vec3 tip = Vec3::Zero();
@@ -33,17 +42,16 @@ struct Protrusion {
 // falls away least. A nose falls away in every direction by a centimetre or
 // more; the round back of the skull by millimetres; a rim (an open neck, the
 // edge of a face mask) has sectors with no surface at all and is rejected.
-Protrusion protrusion(const std::vector<Vec3>& pts, const SpatialGrid& grid, const Vec3& d, const MirrorPlane& plane,
-                      double rms) {
+// `midline`: the samples near the mirror plane, where the tip must lie;
+// `grid`: all the samples.
+Protrusion protrusion(const std::vector<Vec3>& midline, const SpatialGrid& grid, const Vec3& d, double rms) {
   Protrusion best;
   double top = -1e300;
-  for (const Vec3& p : pts) {
-    if (std::abs((p - plane.point).dot(plane.normal)) > 0.1 * rms) continue;
+  for (const Vec3& p : midline)
     if (d.dot(p) > top) { top = d.dot(p); best.tip = p; }
-  }
   if (top == -1e300) return best;
   const Vec3 a = d.unitOrthogonal(), b = d.cross(a);
-  constexpr int kSectors = 8;
+  constexpr int kSectors = 8;  // octant()
   std::vector<double> deficits[kSectors];
   std::vector<int> near;
   grid.within(best.tip, 0.35 * rms, near);
@@ -55,8 +63,7 @@ Protrusion protrusion(const std::vector<Vec3>& pts, const SpatialGrid& grid, con
     // Only the surface around the tip (the far side of the head also lies
     // at this lateral distance).
     if (lateral < 0.08 * rms || lateral > 0.2 * rms) continue;
-    const double angle = std::atan2(side.dot(b), side.dot(a)) + M_PI;
-    deficits[std::min(kSectors - 1, static_cast<int>(angle / (2 * M_PI) * kSectors))].push_back(-along);
+    deficits[octant(side.dot(a), side.dot(b))].push_back(-along);
   }
   double least = 1e300;
   for (auto& sector : deficits) {
@@ -226,12 +233,15 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     const Vec3 axis = options.up_hint ? f.up : plane.normal;
     const Vec3 a = axis.unitOrthogonal(), b = axis.cross(a);
     const SpatialGrid near_tip(pts, 0.35 * rms);
+    std::vector<Vec3> midline;
+    for (const Vec3& p : pts)
+      if (std::abs((p - plane.point).dot(plane.normal)) <= 0.1 * rms) midline.push_back(p);
     // Every 10 degrees, then every 2.5 degrees around the best.
     Protrusion best;
     double best_t = 0;
     auto consider = [&](double t) {
       const Vec3 d = std::cos(t) * a + std::sin(t) * b;
-      const Protrusion p = protrusion(pts, near_tip, d, plane, rms);
+      const Protrusion p = protrusion(midline, near_tip, d, rms);
       if (p.score > best.score) { best = p; best_t = t; f.front = d; }
     };
     for (int k = 0; k < 36; ++k) consider(2 * M_PI * k / 36);

@@ -39,7 +39,7 @@ void find_nose(const SearchContext& ctx, Landmarks& out) {
     for (int v : s.region.vertices) {
       const Vec3 l = ctx.local(v);
       const bool medial = side * (l.x() - g.x()) <= 0;
-      if (!front[v] || !medial || std::hypot(l.x() - g.x(), l.y() - g.y()) > o.nose_wing_rim * ctx.unit()) continue;
+      if (!front[v] || !medial || distance_2d(l.x() - g.x(), l.y() - g.y()) > o.nose_wing_rim * ctx.unit()) continue;
       auto score = [&](const Vec3& q) { return q.z() + o.nose_wing_lateral * side * q.x(); };
       if (score(l) > score(ctx.local(alare))) alare = v;
     }

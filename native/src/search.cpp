@@ -12,7 +12,7 @@ int place_seed(const SearchContext& ctx, double x, double y, const std::vector<c
   for (int v = 0; v < static_cast<int>(allowed.size()); ++v) {
     if (!allowed[v]) continue;
     const Vec3 l = ctx.local(v);
-    const double d = std::hypot(l.x() - x, l.y() - y) - depth_weight * l.z();
+    const double d = distance_2d(l.x() - x, l.y() - y) - depth_weight * l.z();
     if (d < best_score) { best_score = d; best = v; }
   }
   return best;

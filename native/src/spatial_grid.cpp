@@ -14,8 +14,10 @@ SpatialGrid::SpatialGrid(std::vector<Vec3> points, double cell) : points_(std::m
   }
   const Vec3 extent = hi - lo;
   // Points on a surface fill few cells of a 3-D grid: cap the cells at a
-  // few dozen per point, or the empty cells cost more than the queries save.
-  const double max_cells = std::max(4096.0, 32.0 * double(points_.size()));
+  // few per point. Finer grids saved no work in the queries (counted in
+  // instructions) and their arrays, fresh memory on every call, cost more
+  // than the queries: 32 per point made the frame take half as long again.
+  const double max_cells = std::max(4096.0, 4.0 * double(points_.size()));
   const double min_cell = std::cbrt(extent.x() * extent.y() * extent.z() / max_cells);
   cell_ = std::max({cell, min_cell, 1e-12 * (1.0 + extent.norm())});
   origin_ = lo;
@@ -32,14 +34,22 @@ SpatialGrid::SpatialGrid(std::vector<Vec3> points, double cell) : points_(std::m
   order_.resize(points_.size());
   std::vector<int> fill(start_.begin(), start_.end() - 1);
   for (size_t i = 0; i < points_.size(); ++i) order_[fill[slot[i]]++] = static_cast<int>(i);
+  // A cell's points side by side: a query reads them in one sweep instead
+  // of jumping through the set by index.
+  sorted_.resize(points_.size());
+  for (size_t k = 0; k < order_.size(); ++k) sorted_[k] = points_[static_cast<size_t>(order_[k])];
 }
+
+namespace {
+// floor(x) clamped to [0, cells - 1]. Clamping first makes the cast's
+// truncation a floor, and spares the call std::floor is on plain x86-64
+// (a measurable share of the queries).
+int clamped_floor(double x, int cells) { return static_cast<int>(std::clamp(x, 0.0, double(cells - 1))); }
+}  // namespace
 
 std::array<int, 3> SpatialGrid::cell_of(const Vec3& p) const {
   std::array<int, 3> c{};
-  for (int k = 0; k < 3; ++k) {
-    const double x = std::floor((p[k] - origin_[k]) / cell_);
-    c[k] = static_cast<int>(std::clamp(x, 0.0, double(dims_[k] - 1)));
-  }
+  for (int k = 0; k < 3; ++k) c[k] = clamped_floor((p[k] - origin_[k]) / cell_, dims_[k]);
   return c;
 }
 
@@ -49,7 +59,7 @@ void SpatialGrid::visit(const std::array<int, 3>& lo, const std::array<int, 3>& 
     for (int y = lo[1]; y <= hi[1]; ++y)
       for (int x = lo[0]; x <= hi[0]; ++x) {
         const size_t c = (static_cast<size_t>(z) * dims_[1] + y) * dims_[0] + x;
-        for (int k = start_[c]; k < start_[c + 1]; ++k) f(order_[k]);
+        for (int k = start_[c]; k < start_[c + 1]; ++k) f(k);
       }
 }
 
@@ -59,8 +69,9 @@ int SpatialGrid::nearest(const Vec3& q, double max_distance) const {
   double best_d2 = max_distance * max_distance;
   auto scan = [&](size_t c) {
     for (int k = start_[c]; k < start_[c + 1]; ++k) {
+      const double d2 = (sorted_[static_cast<size_t>(k)] - q).squaredNorm();
+      if (d2 > best_d2) continue;
       const int i = order_[static_cast<size_t>(k)];
-      const double d2 = (points_[static_cast<size_t>(i)] - q).squaredNorm();
       // Ties go to the larger index, whatever order the cells are visited in.
       if (d2 < best_d2 || (d2 == best_d2 && i > best)) { best_d2 = d2; best = i; }
     }
@@ -72,10 +83,9 @@ int SpatialGrid::nearest(const Vec3& q, double max_distance) const {
   const double reach = max_distance / cell_;
   for (int k = 0; k < 3; ++k) {
     f[k] = (q[k] - origin_[k]) / cell_;
-    auto clamp = [&](double x) { return static_cast<int>(std::clamp(std::floor(x), 0.0, double(dims_[k] - 1))); };
-    home[k] = clamp(f[k]);
-    lo[k] = clamp(f[k] - reach);
-    hi[k] = clamp(f[k] + reach);
+    home[k] = clamped_floor(f[k], dims_[k]);
+    lo[k] = clamped_floor(f[k] - reach, dims_[k]);
+    hi[k] = clamped_floor(f[k] + reach, dims_[k]);
   }
   auto gap = [&](int k, int c) {
     const double g = c < home[k] ? f[k] - (c + 1) : (c > home[k] ? c - f[k] : 0.0);
@@ -104,8 +114,8 @@ int SpatialGrid::nearest(const Vec3& q, double max_distance) const {
 void SpatialGrid::within(const Vec3& q, double radius, std::vector<int>& out) const {
   out.clear();
   if (points_.empty()) return;
-  visit(cell_of(q - Vec3::Constant(radius)), cell_of(q + Vec3::Constant(radius)), [&](int i) {
-    if ((points_[static_cast<size_t>(i)] - q).squaredNorm() <= radius * radius) out.push_back(i);
+  visit(cell_of(q - Vec3::Constant(radius)), cell_of(q + Vec3::Constant(radius)), [&](int k) {
+    if ((sorted_[static_cast<size_t>(k)] - q).squaredNorm() <= radius * radius) out.push_back(order_[static_cast<size_t>(k)]);
   });
 }
 

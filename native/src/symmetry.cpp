@@ -97,20 +97,29 @@ MirrorPlane refine(const std::vector<Vec3>& pts, const SpatialGrid& grid, Mirror
   return m;
 }
 
-// k of the points, picked by a fixed-seed shuffle: a stride could fall in
+// Sparse copies of the points: the first k of one fixed-seed shuffle, so
+// every copy is a prefix of the next larger one. A stride could fall in
 // step with the input's own order (points listed in mirror pairs, say) and
 // keep only one side.
-std::vector<Vec3> subsample(const std::vector<Vec3>& pts, size_t k) {
-  if (pts.size() <= k) return pts;
-  std::vector<size_t> order(pts.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::mt19937 rng(12345);
-  std::shuffle(order.begin(), order.end(), rng);
-  std::vector<Vec3> out;
-  out.reserve(k);
-  for (size_t i = 0; i < k; ++i) out.push_back(pts[order[i]]);
-  return out;
-}
+class Subsets {
+ public:
+  explicit Subsets(const std::vector<Vec3>& pts) : pts_(pts), order_(pts.size()) {
+    std::iota(order_.begin(), order_.end(), 0);
+    std::mt19937 rng(12345);
+    std::shuffle(order_.begin(), order_.end(), rng);
+  }
+  std::vector<Vec3> first(size_t k) const {
+    if (pts_.size() <= k) return pts_;
+    std::vector<Vec3> out;
+    out.reserve(k);
+    for (size_t i = 0; i < k; ++i) out.push_back(pts_[order_[i]]);
+    return out;
+  }
+
+ private:
+  const std::vector<Vec3>& pts_;
+  std::vector<size_t> order_;
+};
 
 }  // namespace
 
@@ -133,7 +142,8 @@ MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
   // true plane mirrors than a near-symmetry (a round skull is almost
   // symmetric front to back) does.
   const double wide_cap = 0.2 * rms, coarse_cap = 0.1 * rms, fine_cap = 0.04 * rms;
-  const SpatialGrid wide(subsample(pts, 2000), wide_cap), coarse(pts, coarse_cap), fine(pts, fine_cap);
+  const Subsets subsets(pts);
+  const SpatialGrid wide(subsets.first(2000), wide_cap), coarse(pts, coarse_cap), fine(pts, fine_cap);
 
   // Candidates: a sphere of directions (about 25 degrees apart) plus the
   // file's own axes (the answer for most heads) and the principal axes (of
@@ -145,7 +155,7 @@ MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   for (int k = 0; k < 3; ++k) dirs.push_back(eig.eigenvectors().col(k));
   std::vector<std::pair<double, MirrorPlane>> stage;
-  const std::vector<Vec3> few = subsample(pts, 100);
+  const std::vector<Vec3> few = subsets.first(100);
   for (const Vec3& d : dirs) {
     const MirrorPlane m{centre, d.normalized(), 0};
     stage.emplace_back(mirror_error(few, wide, m, wide_cap), m);
@@ -154,7 +164,7 @@ MirrorPlane find_mirror_plane(const std::vector<Vec3>& pts) {
   auto narrow = [&](size_t keep, const SpatialGrid& grid, double cap, size_t sources) {
     std::sort(stage.begin(), stage.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     stage.resize(std::min(keep, stage.size()));
-    const std::vector<Vec3> from = subsample(pts, sources);
+    const std::vector<Vec3> from = subsets.first(sources);
     for (auto& [error, m] : stage) {
       m = refine(from, grid, m, cap);
       error = mirror_error(from, grid, m, cap);

@@ -20,13 +20,16 @@ std::vector<int> weld(const Points& V, double tolerance) {
   std::vector<int> rep(n);
   std::iota(rep.begin(), rep.end(), 0);
   if (tolerance <= 0) return rep;
-  std::vector<std::array<long long, 3>> key(n);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) key[i][k] = std::llround(V(i, k) / tolerance);
-  std::vector<int> order(rep);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return key[a] != key[b] ? key[a] < key[b] : a < b; });
+  // (rounded position, index): sorted by value, not through the index, so
+  // the sort reads its keys in order.
+  std::vector<std::pair<std::array<long long, 3>, int>> key(n);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) key[i].first[k] = std::llround(V(i, k) / tolerance);
+    key[i].second = i;
+  }
+  std::sort(key.begin(), key.end());
   for (int i = 1; i < n; ++i)
-    if (key[order[i]] == key[order[i - 1]]) rep[order[i]] = rep[order[i - 1]];
+    if (key[i].first == key[i - 1].first) rep[key[i].second] = rep[key[i - 1].second];
   return rep;
 }
 
@@ -53,8 +56,9 @@ std::vector<signed char> counted_triangles(const Mesh& mesh, const std::vector<i
   const int n = static_cast<int>(mesh.vertices.rows());
   std::vector<signed char> counted(static_cast<size_t>(T), 1);
   std::vector<int> start(static_cast<size_t>(n) + 1, 0);
+  std::vector<std::array<int, 3>> corners(static_cast<size_t>(T));
   for (Eigen::Index t = 0; t < T; ++t) {
-    const std::array<int, 3> c = sorted_corners(mesh, rep, t);
+    const std::array<int, 3>& c = corners[t] = sorted_corners(mesh, rep, t);
     const Vec3 p0 = mesh.vertices.row(mesh.triangles(t, 0)), p1 = mesh.vertices.row(mesh.triangles(t, 1)),
                p2 = mesh.vertices.row(mesh.triangles(t, 2));
     const double edge = std::sqrt(std::max({(p1 - p0).squaredNorm(), (p2 - p0).squaredNorm(), (p2 - p1).squaredNorm()}));
@@ -75,13 +79,13 @@ std::vector<signed char> counted_triangles(const Mesh& mesh, const std::vector<i
   std::vector<int> order(static_cast<size_t>(start[n]));
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (Eigen::Index t = 0; t < T; ++t)
-    if (counted[t]) order[fill[sorted_corners(mesh, rep, t)[0]]++] = static_cast<int>(t);
+    if (counted[t]) order[fill[corners[t][0]]++] = static_cast<int>(t);
   std::vector<std::pair<long long, int>> bucket;  // (other two corners, triangle)
   for (int v = 0; v < n; ++v) {
     if (start[v + 1] - start[v] < 2) continue;
     bucket.clear();
     for (int k = start[v]; k < start[v + 1]; ++k) {
-      const auto c = sorted_corners(mesh, rep, order[k]);
+      const auto& c = corners[order[k]];
       bucket.emplace_back(static_cast<long long>(c[1]) * n + c[2], order[k]);
     }
     std::sort(bucket.begin(), bucket.end());

@@ -97,5 +97,27 @@ TEST(SpatialGrid, EmptyAndDegenerateSets) {
   }
 }
 
+// Equidistant points go to the larger index, whichever cell each lies in
+// and whichever the query reads first: the frame's mirror search depends on
+// the answer not changing with the grid's cell size.
+TEST(SpatialGrid, TiesGoToTheLargerIndex) {
+  std::vector<Vec3> pts = random_points(200, 4, Vec3(1, 1, 1));
+  const Vec3 q(0.5, 0.5, 0.5);
+  // Four points at distance 0.01 from q, on both sides of cell borders.
+  for (const Vec3& d : {Vec3(0.01, 0, 0), Vec3(-0.01, 0, 0), Vec3(0, 0.01, 0), Vec3(0, 0, -0.01)}) pts.push_back(q + d);
+  for (double cell : {0.003, 0.01, 0.05, 0.5}) {
+    const SpatialGrid grid(pts, cell);
+    // The four are exactly equidistant only if rounding agrees; take the
+    // brute-force answer with the same rule as the reference.
+    int expected = -1;
+    double best = 0.02 * 0.02;
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const double d2 = (pts[i] - q).squaredNorm();
+      if (d2 < best || (d2 == best && static_cast<int>(i) > expected)) { best = d2; expected = static_cast<int>(i); }
+    }
+    EXPECT_EQ(grid.nearest(q, 0.02), expected) << "cell " << cell;
+  }
+}
+
 }  // namespace
 }  // namespace facerig

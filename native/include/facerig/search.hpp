@@ -2,6 +2,7 @@
 // The search of paper section 2.1: seeds placed by facial proportion, regions
 // grown ring by ring from them, candidate tests on every reached vertex.
 // Shared by the feature finders (eye_corners, mouth_corners, nose, ears).
+#include <cmath>
 #include <vector>
 
 #include "facerig/cluster.hpp"
@@ -20,6 +21,11 @@ struct SearchContext {
   double unit() const { return analysis.frame.width; }  // every length is a fraction of this
   Vec3 local(int v) const { return analysis.frame.local(mesh.vertices.row(v).transpose()); }
 };
+
+// The length of a 2-D offset (frame-local coordinates seen from one side).
+// std::hypot guards against overflow no head comes near, at a few per cent
+// of a whole detection.
+inline double distance_2d(double dx, double dy) { return std::sqrt(dx * dx + dy * dy); }
 
 // The vertex of `allowed` nearest to frame-local (x, y) as seen from the
 // front, preferring the frontmost where several project close together.

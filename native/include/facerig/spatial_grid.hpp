@@ -11,7 +11,7 @@ namespace facerig {
 class SpatialGrid {
  public:
   // points: the set (copied); cell: edge length of a grid cell. The cell is
-  // enlarged if needed so the grid has at most ~32 cells per point (a flat
+  // enlarged if needed so the grid has at most ~4 cells per point (a flat
   // array: lookups are an index computation, not a hash).
   SpatialGrid(std::vector<Vec3> points, double cell);
 
@@ -25,6 +25,7 @@ class SpatialGrid {
 
  private:
   std::array<int, 3> cell_of(const Vec3& p) const;  // clamped into the grid
+  // f(k) for each slot k of the cells in [lo, hi]
   template <class F> void visit(const std::array<int, 3>& lo, const std::array<int, 3>& hi, F&& f) const;
 
   std::vector<Vec3> points_;
@@ -33,6 +34,7 @@ class SpatialGrid {
   std::array<int, 3> dims_{1, 1, 1};
   std::vector<int> start_;  // CSR: points of cell c are order_[start_[c] .. start_[c+1])
   std::vector<int> order_;
+  std::vector<Vec3> sorted_;  // sorted_[k] = points_[order_[k]]
 };
 
 }  // namespace facerig
