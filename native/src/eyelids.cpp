@@ -373,14 +373,16 @@ void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std
 
 // Where a full blink still turns a triangle over, it is made to turn as
 // one piece: its vertices take one turn and stretch (a turn about the axis
-// and a scaling away from it, which cannot turn a triangle over), that of
-// its rim vertices where it has some, which keep meeting the other rim, and
-// else the mean of its corners (0 off the lid). A triangle with all its
-// corners on the rim (where the rim zigzags) is laid onto the meeting line
-// otherwise, and turns over as often as not there. A vertex in several such
-// triangles takes the mean of what they ask. Again, until none turns over or
-// the rounds run out: each round stiffens one more ring round the crease
-// (the eye's corners, the margins the eye shells are welded to).
+// and a scaling away from it, which cannot turn a triangle over). Where it
+// has rim vertices, which keep meeting the other rim, the others take the
+// mean of theirs; else all take the mean of its corners (0 off the lid).
+// A vertex in several such triangles takes the mean of what they ask.
+// Again, until none turns over or the rounds run out: each round stiffens
+// one more ring round the crease (the eye's corners, the margins the eye
+// shells are welded to). Not mended: a triangle with all its corners on
+// one rim (where the rim zigzags) is laid onto the meeting line, and turns
+// over there as often as not; rim vertices whose turns differ a lot over
+// one edge (at the corners of coarse rims) still fold their triangles.
 void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds) {
   const std::unordered_set<int> on_lid(lid.vertices.begin(), lid.vertices.end());
   std::vector<Eigen::Index> near;  // triangles with a lid vertex
