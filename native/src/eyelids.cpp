@@ -371,18 +371,10 @@ void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std
   });
 }
 
-// Where a full blink still turns a triangle over, it is made to turn as
-// one piece: its vertices take one turn and stretch (a turn about the axis
-// and a scaling away from it, which cannot turn a triangle over). Where it
-// has rim vertices, which keep meeting the other rim, the others take the
-// mean of theirs; else all take the mean of its corners (0 off the lid).
-// A vertex in several such triangles takes the mean of what they ask.
-// Again, until none turns over or the rounds run out: each round stiffens
-// one more ring round the crease (the eye's corners, the margins the eye
-// shells are welded to). Not mended: a triangle with all its corners on
-// one rim (where the rim zigzags) is laid onto the meeting line, and turns
-// over there as often as not; rim vertices whose turns differ a lot over
-// one edge (at the corners of coarse rims) still fold their triangles.
+// Where a full blink still turns a triangle over, its vertices (rims
+// excepted) take their neighbours' mean turn and stretch, and again, until
+// none turns over or the rounds run out: the chart's turns are smooth but
+// the skin at the eye's corners is creased too sharply for them.
 void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds) {
   const std::unordered_set<int> on_lid(lid.vertices.begin(), lid.vertices.end());
   std::vector<Eigen::Index> near;  // triangles with a lid vertex
@@ -397,37 +389,19 @@ void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unor
   for (int round = 0; round < rounds; ++round) {
     Points x = mesh.vertices;
     blink(x, lid, 1.0);
-    LidValues values(lid, topo);
-    struct Ask {
-      double turn = 0, stretch = 0;
-      int count = 0;
-    };
-    std::unordered_map<int, Ask> asks;  // by representative
+    std::unordered_set<int> folded;
     for (Eigen::Index t : near) {
       const Vec3 before = normal(mesh.vertices, t);
-      if (!(before.squaredNorm() > 0 && before.dot(normal(x, t)) <= 0)) continue;
-      int r[3], on_rim = 0;
-      for (int k = 0; k < 3; ++k) on_rim += rim.count(r[k] = topo.representative[mesh.triangles(t, k)]) ? 1 : 0;
-      const bool anchored = on_rim > 0;
-      double turn = 0, stretch = 0;
-      for (int k : r)
-        if (!anchored || rim.count(k)) turn += values.turn[k], stretch += values.stretch[k];
-      const int anchors = anchored ? on_rim : 3;
-      for (int k : r)
-        if (!anchored || !rim.count(k)) {
-          Ask& a = asks[k];
-          a.turn += turn / anchors;
-          a.stretch += stretch / anchors;
-          ++a.count;
-        }
+      if (before.squaredNorm() > 0 && before.dot(normal(x, t)) <= 0)
+        for (int k = 0; k < 3; ++k)
+          if (!rim.count(topo.representative[mesh.triangles(t, k)])) folded.insert(topo.representative[mesh.triangles(t, k)]);
     }
-    if (asks.empty()) return;
-    for (const auto& [r, a] : asks) {
-      values.turn[r] = a.turn / a.count;
-      values.stretch[r] = a.stretch / a.count;
-    }
-    // (no nearer the eyeball than as modelled where stiffened)
-    values.store(lid, topo, [&](int v) { return asks.count(topo.representative[v]) ? 0.0 : -1.0; });
+    if (folded.empty()) return;
+    LidValues values(lid, topo);
+    const LidValues before = values;
+    for (int r : folded) std::tie(values.turn[r], values.stretch[r]) = before.around(topo, r);
+    // (no nearer the eyeball than as modelled where relaxed)
+    values.store(lid, topo, [&](int v) { return folded.count(topo.representative[v]) ? 0.0 : -1.0; });
   }
 }
 

@@ -36,10 +36,8 @@ struct EyelidOptions {
   // Rounds of averaging the turns with the neighbours' (the rims held), so
   // that neighbouring vertices never turn very differently.
   int smoothing = 10;
-  // Rounds of stiffening the triangles a full blink still turns over (each
-  // round one more ring: ICT's welded shells need dozens; 8 left 54 of
-  // ICT 7000's triangles turned over, 40 leave 34).
-  int unfold_rounds = 40;
+  // Rounds of relaxing the turns where a full blink still folds the skin.
+  int unfold_rounds = 8;
 };
 
 struct Eyelid {
