@@ -206,14 +206,22 @@ def check_blink(h):
 
 def far_vertices(h):
     """Back of the head, the ears and the neck: well behind the ear roots
-    (or, without ears, the face's sides), out past the ear roots, or well below
-    the chin (the jaw's lower border lies about 0.3 W below the mouth)."""
+    (or, without ears, the face's sides), the ears themselves (out past the
+    root of the ear on the vertex's own side and not in front of it: the
+    cheek and temple in front of the ear belong to the jaw and the frontalis,
+    and an artist's jawOpen or browOuterUp moves them by 1-3 % IOD), or well
+    below the chin (the jaw's lower border lies about 0.3 W below the mouth)."""
     q = h.local(h.rest)
-    ears = [h.local(h.point(n)) for n in ("ear_root_L", "ear_root_R") if h.mark(n)]
-    back = min(e[2] for e in ears) - 0.05 * h.width if ears else -0.55 * h.width
-    side = min(abs(e[0]) for e in ears) if ears else 0.5 * h.width
     chin = h.local(h.point("mouth_corner_L"))[1] - 0.45 * h.width
-    return h.skin & ((q[:, 2] < back) | (np.abs(q[:, 0]) > side) | (q[:, 1] < chin))
+    ears = {s: h.local(h.point("ear_root_" + s)) for s in "LR" if h.mark("ear_root_" + s)}
+    if len(ears) < 2:
+        return h.skin & ((q[:, 2] < -0.55 * h.width) | (np.abs(q[:, 0]) > 0.5 * h.width) | (q[:, 1] < chin))
+    back = min(e[2] for e in ears.values()) - 0.05 * h.width
+    # +left is the subject's left: ear_root_L's side
+    own = np.where(q[:, 0] > 0, ears["L"][0], -ears["R"][0])
+    ear_front = np.where(q[:, 0] > 0, ears["L"][2], ears["R"][2]) + 0.02 * h.width
+    on_ear = (np.abs(q[:, 0]) > own) & (q[:, 2] < ear_front)
+    return h.skin & ((q[:, 2] < back) | on_ear | (q[:, 1] < chin))
 
 
 def check_still(h):

@@ -285,35 +285,6 @@ bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid&
   return true;
 }
 
-// The other eye's rims and the mirror plane that maps them onto this eye.
-struct MirroredRims {
-  const Eyelid* other;
-  const ExactMirror* plane;
-};
-
-// This eye's rims as the mirror images of the other eye's (each the skin
-// vertex nearest a mirrored rim vertex): on a mirror-symmetric skin both eyes
-// then close alike, where found each on its own a threshold may let a rim
-// vertex in on one side only.
-bool mirrored_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const MirroredRims& m,
-                   const HeadFrame& f, std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid) {
-  const std::vector<int> reps = representatives(topo, skin);
-  const double edge = median_edge_length(mesh, topo, skin);
-  if (reps.empty() || !(edge > 0)) return false;
-  const SpatialGrid grid(positions(mesh, reps), edge);
-  const Vec3 n = m.plane->normal.normalized();
-  for (const auto& [from, to] : {std::pair{&m.other->upper_rim, &upper}, std::pair{&m.other->lower_rim, &lower}})
-    for (int v : *from) {
-      const Vec3 p = mesh.vertices.row(v).transpose();
-      const int k = grid.nearest(p - 2 * (p - m.plane->point).dot(n) * n, 2 * edge);
-      if (k < 0) continue;
-      const int w = reps[static_cast<size_t>(k)];
-      const Chart c = chart(mesh.vertices.row(w).transpose(), lid, f);
-      to->push_back({c.s, c.theta, c.rho, w});
-    }
-  return rim_nodes(upper, lower, lid);
-}
-
 // A lid's turns and stretches by representative vertex (0 off the lid), so
 // neighbours can be averaged.
 struct LidValues {
@@ -371,10 +342,16 @@ void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std
   });
 }
 
-// Where a full blink still turns a triangle over, its vertices (rims
-// excepted) take their neighbours' mean turn and stretch, and again, until
-// none turns over or the rounds run out: the chart's turns are smooth but
-// the skin at the eye's corners is creased too sharply for them.
+// Where a full blink still turns a triangle over, it is made to turn as
+// one piece: its vertices take one turn and stretch (a turn about the axis
+// and a scaling away from it, which cannot turn a triangle over), that of
+// its rim vertices where it has some, which keep meeting the other rim, and
+// else the mean of its corners (0 off the lid). A triangle with all its
+// corners on the rim (where the rim zigzags) is laid onto the meeting line
+// otherwise, and turns over as often as not there. A vertex in several such
+// triangles takes the mean of what they ask. Again, until none turns over or
+// the rounds run out: each round stiffens one more ring round the crease
+// (the eye's corners, the margins the eye shells are welded to).
 void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds) {
   const std::unordered_set<int> on_lid(lid.vertices.begin(), lid.vertices.end());
   std::vector<Eigen::Index> near;  // triangles with a lid vertex
@@ -389,33 +366,49 @@ void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unor
   for (int round = 0; round < rounds; ++round) {
     Points x = mesh.vertices;
     blink(x, lid, 1.0);
-    std::unordered_set<int> folded;
+    LidValues values(lid, topo);
+    struct Ask {
+      double turn = 0, stretch = 0;
+      int count = 0;
+    };
+    std::unordered_map<int, Ask> asks;  // by representative
     for (Eigen::Index t : near) {
       const Vec3 before = normal(mesh.vertices, t);
-      if (before.squaredNorm() > 0 && before.dot(normal(x, t)) <= 0)
-        for (int k = 0; k < 3; ++k)
-          if (!rim.count(topo.representative[mesh.triangles(t, k)])) folded.insert(topo.representative[mesh.triangles(t, k)]);
+      if (!(before.squaredNorm() > 0 && before.dot(normal(x, t)) <= 0)) continue;
+      int r[3], on_rim = 0;
+      for (int k = 0; k < 3; ++k) on_rim += rim.count(r[k] = topo.representative[mesh.triangles(t, k)]) ? 1 : 0;
+      const bool anchored = on_rim > 0;
+      double turn = 0, stretch = 0;
+      for (int k : r)
+        if (!anchored || rim.count(k)) turn += values.turn[k], stretch += values.stretch[k];
+      const int anchors = anchored ? on_rim : 3;
+      for (int k : r)
+        if (!anchored || !rim.count(k)) {
+          Ask& a = asks[k];
+          a.turn += turn / anchors;
+          a.stretch += stretch / anchors;
+          ++a.count;
+        }
     }
-    if (folded.empty()) return;
-    LidValues values(lid, topo);
-    const LidValues before = values;
-    for (int r : folded) std::tie(values.turn[r], values.stretch[r]) = before.around(topo, r);
-    // (no nearer the eyeball than as modelled where relaxed)
-    values.store(lid, topo, [&](int v) { return folded.count(topo.representative[v]) ? 0.0 : -1.0; });
+    if (asks.empty()) return;
+    for (const auto& [r, a] : asks) {
+      values.turn[r] = a.turn / a.count;
+      values.stretch[r] = a.stretch / a.count;
+    }
+    // (no nearer the eyeball than as modelled where stiffened)
+    values.store(lid, topo, [&](int v) { return asks.count(topo.representative[v]) ? 0.0 : -1.0; });
   }
 }
 
 Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                     const std::vector<char>& lid_skin, const std::vector<std::vector<int>>& parts, const Vec3& inner, const Vec3& outer,
-                    const HeadFrame& f, const EyelidOptions& o, const MirroredRims* mirrored = nullptr) {
+                    const HeadFrame& f, const EyelidOptions& o) {
   Eyelid lid;
   lid.axis = -f.left;  // about the right: a positive turn takes the front up
   place_eyeball(lid, mesh, parts, skin, inner, outer, f);
   std::vector<RimNode> upper, lower;
-  const bool found = mirrored ? mirrored_rims(mesh, topo, skin, *mirrored, f, upper, lower, lid)
-                              : find_rims(mesh, topo, lid_skin, f, chart(inner, lid, f), chart(outer, lid, f),
-                                          lid.centre_from == kFitted, o, upper, lower, lid);
-  if (!found) {
+  if (!find_rims(mesh, topo, lid_skin, f, chart(inner, lid, f), chart(outer, lid, f), lid.centre_from == kFitted, o,
+                 upper, lower, lid)) {
     lid.note = "no opening between the lids (the eye is modelled closed): a blink moves nothing";
     return lid;
   }
@@ -484,6 +477,64 @@ Vec3 rim_point(const Points& x, const std::vector<std::pair<double, int>>& rim, 
 }
 
 
+// The lid of the other eye as the mirror image of `lid`, across the plane:
+// on a mirror-symmetric skin both eyes then close alike to the last digit,
+// where each built on its own drifts apart (a threshold lets a rim vertex in
+// on one side only, and the unfolding amplifies any difference). A mirror
+// across a plane square to the turns' axis keeps each turn about that axis
+// and each distance from it, so turns and stretches carry over as they are.
+// Each skin vertex on the other side takes the values of the lid vertex
+// nearest its mirror image, within half a median edge (the mirror pairs the
+// skin's vertices to a small fraction of an edge).
+Eyelid mirrored_lid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                    const std::vector<char>& lid_skin, const Eyelid& lid, const ExactMirror& m) {
+  const Vec3 n = m.normal.normalized();
+  auto mirrored = [&](const Vec3& p) { return Vec3(p - 2 * (p - m.point).dot(n) * n); };
+  Eyelid out;
+  out.centre = mirrored(lid.centre);
+  out.axis = lid.axis;
+  out.radius = lid.radius;
+  out.centre_from = lid.centre_from;
+  out.note = lid.note;
+  const double edge = median_edge_length(mesh, topo, skin);
+  if (lid.vertices.empty() || !(edge > 0)) return out;
+  // The nearest skin vertex, of the lid's own surface for a vertex on it
+  // and of the other pieces for one on those where there is one that near:
+  // film heads' shells lie a fraction of an edge off the lid margins and are
+  // not symmetric, so the nearest may be a shell's vertex whose turn is not
+  // the lid's. (Any skin vertex: one next to the lid but off it must not
+  // take a lid vertex's turn.)
+  std::vector<int> of[2];
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (skin[v]) of[lid_skin[v] ? 1 : 0].push_back(v);
+  const SpatialGrid grids[2] = {SpatialGrid(positions(mesh, of[0]), edge), SpatialGrid(positions(mesh, of[1]), edge)};
+  std::unordered_map<int, size_t> on_lid;  // representative -> a lid index
+  for (size_t i = 0; i < lid.vertices.size(); ++i) on_lid.emplace(topo.representative[lid.vertices[i]], i);
+  const double side = (lid.centre - m.point).dot(n);
+  std::unordered_map<int, int> image;  // a lid vertex's representative -> its mirror image's
+  for (int v = 0; v < topo.vertex_count(); ++v) {
+    const Vec3 p = mesh.vertices.row(v).transpose();
+    if (!skin[v] || (p - m.point).dot(n) * side >= 0) continue;
+    int kind = lid_skin[v] ? 1 : 0;
+    int k = of[kind].empty() ? -1 : grids[kind].nearest(mirrored(p), 0.5 * edge);
+    if (k < 0 && !of[1 - kind].empty()) k = grids[kind = 1 - kind].nearest(mirrored(p), 0.5 * edge);
+    if (k < 0) continue;
+    const auto it = on_lid.find(topo.representative[of[kind][static_cast<size_t>(k)]]);
+    if (it == on_lid.end()) continue;
+    out.vertices.push_back(v);
+    out.turn.push_back(lid.turn[it->second]);
+    out.stretch.push_back(lid.stretch[it->second]);
+    image.emplace(it->first, topo.representative[v]);
+  }
+  for (const auto& [from, to] : {std::pair{&lid.upper_rim, &out.upper_rim}, std::pair{&lid.lower_rim, &out.lower_rim}}) {
+    for (int v : *from)
+      if (const auto it = image.find(topo.representative[v]); it != image.end()) to->push_back(it->second);
+    // (in order along the axis: the mirror reverses it)
+    std::reverse(to->begin(), to->end());
+  }
+  return out;
+}
+
 // The lids' own surface: the skin's largest part before welding. Film heads
 // weld eye occlusion shells, tear lines and lashes to the lid margins (ICT's
 // do), and a shell across the opening would hide it; as modelled those are
@@ -515,10 +566,15 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
   EyelidRig rig;
   rig.left = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_L].position,
                           l[Landmark::eye_outer_L].position, f, o);
-  const MirroredRims from_left{&rig.left, mirror};
-  rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
-                           l[Landmark::eye_outer_R].position, f, o,
-                           mirror && !rig.left.upper_rim.empty() ? &from_left : nullptr);
+  if (mirror && !rig.left.vertices.empty()) {
+    Eyelid own;  // (only for its eyeball's parts: what never moves)
+    place_eyeball(own, mesh, parts, skin, l[Landmark::eye_inner_R].position, l[Landmark::eye_outer_R].position, f);
+    rig.right = mirrored_lid(mesh, topo, skin, lid_skin, rig.left, *mirror);
+    rig.right.eyeball_parts = own.eyeball_parts;
+  } else {
+    rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
+                             l[Landmark::eye_outer_R].position, f, o);
+  }
   return rig;
 }
 

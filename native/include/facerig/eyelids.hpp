@@ -36,8 +36,10 @@ struct EyelidOptions {
   // Rounds of averaging the turns with the neighbours' (the rims held), so
   // that neighbouring vertices never turn very differently.
   int smoothing = 10;
-  // Rounds of relaxing the turns where a full blink still folds the skin.
-  int unfold_rounds = 8;
+  // Rounds of stiffening the triangles a full blink still turns over (each
+  // round one more ring: ICT's welded shells need dozens; 8 left 54 of
+  // ICT 7000's triangles turned over, 40 leave 34).
+  int unfold_rounds = 40;
 };
 
 struct Eyelid {
@@ -66,8 +68,8 @@ struct EyelidRig {
 // with its angle beyond its rim and its distance from the centre. An eye
 // modelled closed has no gap: its lid gets no vertices and a note. Throws
 // InputError when the eye corners are missing. With `mirror` (a skin that is
-// its own mirror image across it) the right eye's rims are the mirror images
-// of the left's, so both close alike.
+// its own mirror image across it) the right lid is the mirror image of the
+// left (its vertices, turns, stretches and rims), so both close alike.
 EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                         const Landmarks& landmarks, const HeadFrame& frame, const EyelidOptions& options = {},
                         const ExactMirror* mirror = nullptr);
