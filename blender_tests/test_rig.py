@@ -23,10 +23,16 @@ KNOWN_SHORTFALLS = {
     # Two sliver triangles at the fixture's right lower lid margin turn over
     # in a blink.
     ("sample_head.obj", "no_flip"): (4, "triangles folded over blink and blink_R"),
-    # ICT's eye occlusion shells, welded to its lids, fold as the lids close
-    # (about 30 triangles over blink, blink_L and blink_R), and about 30 of
-    # the skin itself behind the upper lid margin at the eye corners.
-    ("neutral.obj", "no_flip"): (80, "triangles folded over the three blink presets"),
+    # ICT's eye occlusion shells, welded to its lids, fold as the lids close,
+    # and so does the skin itself behind the lid margins at the eye corners:
+    # 14 triangles over blink, blink_L and blink_R together.
+    ("neutral.obj", "no_flip"): (20, "triangles folded over the three blink presets"),
+    # Random ICT identities fold more of both (93, 237, 49 and 316 triangles
+    # over all presets: a full blink turns most, disgust 1-15).
+    ("ict_7000_0.obj", "no_flip"): (120, "triangles folded over all presets"),
+    ("ict_7002_0.obj", "no_flip"): (300, "triangles folded over all presets"),
+    ("ict_7003_0.obj", "no_flip"): (70, "triangles folded over all presets"),
+    ("ict_7008_0.obj", "no_flip"): (400, "triangles folded over all presets"),
 }
 
 
@@ -112,6 +118,13 @@ class SharedHeadsRigTest(unittest.TestCase):
 
     def test_ict_neutral_is_symmetric_and_passes(self):
         check_head(self, self.path("ict_facekit/neutral.obj"), symmetric=True)
+
+    def test_random_ict_identities_pass(self):
+        # 7002, 7003 and 7008 line their eye sockets a little beyond the
+        # eyeball, where the lids' rims once ran round behind the lids (blink
+        # gaps of 1-14 % IOD).
+        for obj, _ in helpers.ict_textured_heads((7000, 7002, 7003, 7008)):
+            check_head(self, obj)
 
     def test_scan_passes(self):
         check_head(self, self.path("lee_perry_smith/lee_perry_smith.obj"))

@@ -38,6 +38,24 @@ double fade(double t) {
   return 0.5 * (1 + std::cos(M_PI * t));
 }
 
+// Where along the axis both rims run (from the later start to the earlier
+// end of the two, over their vertices at x): the span a blink closes and
+// eyelid_gap measures. A turn keeps each vertex's place along the axis, so
+// the span is the same at rest and closed.
+std::pair<double, double> rims_span(const Points& x, const Eyelid& lid) {
+  auto range = [&](const std::vector<int>& rim) {
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int v : rim) {
+      const double s = (x.row(v).transpose() - lid.centre).dot(lid.axis);
+      lo = std::min(lo, s), hi = std::max(hi, s);
+    }
+    return std::pair{lo, hi};
+  };
+  const auto [ulo, uhi] = range(lid.upper_rim);
+  const auto [llo, lhi] = range(lid.lower_rim);
+  return {std::max(ulo, llo), std::min(uhi, lhi)};
+}
+
 // Per-part vertex lists.
 std::vector<std::vector<int>> vertices_by_part(const Topology& topo) {
   std::vector<std::vector<int>> out(static_cast<size_t>(topo.part_count));
@@ -172,6 +190,20 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     at[v] = r < 2 * o.outer_reach * lid.radius ? chart(p, lid, f) : Chart{0, 0, r, r};  // (far: only r is looked at)
     outside[v] = r > clear;  // no other limit here: a limit would cut edges that look like rims
   }
+  // Which way the lid's outer surface is wound: its triangles face away from
+  // the eye's centre (most of those well beyond the rims do).
+  auto facing = [&](Eigen::Index t, const Eigen::Vector3i& c) {
+    const Vec3 a = mesh.vertices.row(c[0]).transpose(), b = mesh.vertices.row(c[1]).transpose(),
+               d = mesh.vertices.row(c[2]).transpose();
+    return double(topo.winding[t]) * (b - a).cross(d - a).dot((a + b + d) / 3 - lid.centre);
+  };
+  int away = 0;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    const double r = std::min({at[c[0]].r, at[c[1]].r, at[c[2]].r});
+    if (outside[c[0]] && outside[c[1]] && outside[c[2]] && r > o.inner_reach * lid.radius && r < o.outer_reach * lid.radius)
+      away += facing(t, c) > 0 ? 1 : facing(t, c) < 0 ? -1 : 0;
+  }
   // Edges of the outer triangles, and how many of those triangles share each.
   std::vector<long long> edges;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
@@ -180,6 +212,11 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     // Far from the eye no edge can be a rim (those lie within inner_reach);
     // leaving such triangles out cuts no rim candidate's neighbour.
     if (std::min({at[c[0]].r, at[c[1]].r, at[c[2]].r}) > o.outer_reach * lid.radius) continue;
+    // Skin hugging the eyeball and facing it is the socket's lining behind
+    // the lids, not their outer surface, even where it lies a little beyond
+    // the clearance: with it the rim would run round behind the lid.
+    if (fitted && std::max({at[c[0]].r, at[c[1]].r, at[c[2]].r}) < o.lining_reach * lid.radius && facing(t, c) * away < 0)
+      continue;
     for (int k = 0; k < 3; ++k) {
       const int a = std::min(c[k], c[(k + 1) % 3]), b = std::max(c[k], c[(k + 1) % 3]);
       edges.push_back(static_cast<long long>(a) * n + b);
@@ -413,6 +450,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     return lid;
   }
   const double s_lo = upper.front().s, s_hi = upper.back().s;
+  const std::pair<double, double> closes = rims_span(mesh.vertices, lid);
   const double lid_limit = lid.centre_from == kFitted ? (1 + o.lid_clearance) * lid.radius : lid.radius;
   std::unordered_set<int> on_rim(lid.upper_rim.begin(), lid.upper_rim.end());
   on_rim.insert(lid.lower_rim.begin(), lid.lower_rim.end());
@@ -431,7 +469,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     // thicker than the other).
     const double meet = tl + o.meet * opening, r_meet = rl + o.meet * (ru - rl);
     double turn, lift;
-    if (on_rim.count(v)) {  // a rim vertex meets the other rim exactly, wherever its own zigzag puts it
+    if (on_rim.count(topo.representative[v])) {  // a rim vertex (and its copies) meets the other rim exactly, wherever its own zigzag puts it
       turn = meet - c.theta;
       lift = r_meet - c.rho;
     } else if (c.theta >= tu) {
@@ -448,8 +486,9 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
       lift = (1 - t) * (r_meet - rl) + t * (r_meet - ru);
     }
     // Full within inner_reach, and eased in over the opening's last few per
-    // cent at each corner, where it closes over a short way and would fold.
-    const double ends = std::min(c.s - s_lo, s_hi - c.s) / (kGapTrim * (s_hi - s_lo));
+    // cent at each corner (those eyelid_gap leaves out), where it closes over
+    // a short way and would fold.
+    const double ends = std::min(c.s - closes.first, closes.second - c.s) / (kGapTrim * (closes.second - closes.first));
     const double reach = fade((c.r / lid.radius - o.inner_reach) / (o.outer_reach - o.inner_reach)) * (1 - fade(ends));
     turn *= reach;
     // Matching the rims' distances never takes skin into the eyeball: none
@@ -601,8 +640,7 @@ double eyelid_gap(const Points& x, const Eyelid& lid) {
   const auto upper = ordered(lid.upper_rim), lower = ordered(lid.lower_rim);
   // Across the opening, corners left out: there the rims already meet (round
   // the caruncle they run up and down, and "across" has no meaning).
-  const double lo = std::max(upper.front().first, lower.front().first);
-  const double hi = std::min(upper.back().first, lower.back().first);
+  const auto [lo, hi] = rims_span(x, lid);
   const double trim = kGapTrim * (hi - lo);
   double gap = 0;
   for (const auto* rim : {&upper, &lower})

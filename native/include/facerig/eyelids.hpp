@@ -18,6 +18,11 @@ struct EyelidOptions {
   // lids' surface; skin nearer lies on the eyeball (conjunctiva, tear line,
   // the occlusion shells film heads weld to the lids) and is not a rim.
   double lid_clearance = 0.02;
+  // Skin within lining_reach * R of the centre that faces the eyeball is the
+  // socket's lining behind the lids (film heads model it; ICT's lies up to 8 %
+  // beyond the eyeball in places) and is not a rim either. Only with an
+  // eyeball part: a guessed sphere says nothing about what faces it.
+  double lining_reach = 1.1;
   // Where the rims meet, as a share of the opening above the lower rim (the
   // upper lid does most of a blink).
   double meet = 0.1;
