@@ -527,10 +527,8 @@ Vec3 rim_point(const Points& x, const std::vector<std::pair<double, int>>& rim, 
 // skin's vertices to a small fraction of an edge).
 Eyelid mirrored_lid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                     const std::vector<char>& lid_skin, const Eyelid& lid, const ExactMirror& m) {
-  const Vec3 n = m.normal.normalized();
-  auto mirrored = [&](const Vec3& p) { return Vec3(p - 2 * (p - m.point).dot(n) * n); };
   Eyelid out;
-  out.centre = mirrored(lid.centre);
+  out.centre = reflect(lid.centre, m);
   out.axis = lid.axis;
   out.radius = lid.radius;
   out.centre_from = lid.centre_from;
@@ -549,14 +547,14 @@ Eyelid mirrored_lid(const Mesh& mesh, const Topology& topo, const std::vector<ch
   const SpatialGrid grids[2] = {SpatialGrid(positions(mesh, of[0]), edge), SpatialGrid(positions(mesh, of[1]), edge)};
   std::unordered_map<int, size_t> on_lid;  // representative -> a lid index
   for (size_t i = 0; i < lid.vertices.size(); ++i) on_lid.emplace(topo.representative[lid.vertices[i]], i);
-  const double side = (lid.centre - m.point).dot(n);
+  const double side = (lid.centre - m.point).dot(m.normal);
   std::unordered_map<int, int> image;  // a lid vertex's representative -> its mirror image's
   for (int v = 0; v < topo.vertex_count(); ++v) {
     const Vec3 p = mesh.vertices.row(v).transpose();
-    if (!skin[v] || (p - m.point).dot(n) * side >= 0) continue;
+    if (!skin[v] || (p - m.point).dot(m.normal) * side >= 0) continue;
     int kind = lid_skin[v] ? 1 : 0;
-    int k = of[kind].empty() ? -1 : grids[kind].nearest(mirrored(p), 0.5 * edge);
-    if (k < 0 && !of[1 - kind].empty()) k = grids[kind = 1 - kind].nearest(mirrored(p), 0.5 * edge);
+    int k = of[kind].empty() ? -1 : grids[kind].nearest(reflect(p, m), 0.5 * edge);
+    if (k < 0 && !of[1 - kind].empty()) k = grids[kind = 1 - kind].nearest(reflect(p, m), 0.5 * edge);
     if (k < 0) continue;
     const auto it = on_lid.find(topo.representative[of[kind][static_cast<size_t>(k)]]);
     if (it == on_lid.end()) continue;

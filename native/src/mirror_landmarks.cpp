@@ -5,9 +5,10 @@
 #include "facerig/spatial_grid.hpp"
 
 namespace facerig {
-namespace {
 
 Vec3 reflect(const Vec3& p, const ExactMirror& m) { return p - 2 * (p - m.point).dot(m.normal) * m.normal; }
+
+namespace {
 
 constexpr int kSamples = 1000;
 

@@ -1,6 +1,7 @@
 #include "facerig/muscle_rig.hpp"
 
 #include <cmath>
+#include <string>
 
 namespace facerig {
 
@@ -18,10 +19,29 @@ Vec3 on_skin(const Mesh& mesh, const std::vector<char>& skin, const Vec3& p) {
   return at;
 }
 
+// Each right muscle (`<name>_R`) as the mirror image of its left partner:
+// mirror-averaged landmarks put both ends in mirror places, but the skin
+// vertex nearest a point between vertices may lie on the other side of it on
+// the right than on the left, and a narrow cone then reaches other skin
+// (ICT's neutral: 1.9 % IOD of asymmetry in disgust, from the nose wings).
+void mirror_right_from_left(std::vector<LinearMuscle>& muscles, const ExactMirror& m) {
+  for (LinearMuscle& right : muscles) {
+    if (right.name.size() < 2 || right.name.compare(right.name.size() - 2, 2, "_R") != 0) continue;
+    const std::string left_name = right.name.substr(0, right.name.size() - 2) + "_L";
+    for (const LinearMuscle& left : muscles)
+      if (left.name == left_name) {
+        right.origin = reflect(left.origin, m);
+        right.insertion = reflect(left.insertion, m);
+        right.falloff_start = left.falloff_start;
+        right.falloff_end = left.falloff_end;
+      }
+  }
+}
+
 }  // namespace
 
 MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, const Landmarks& landmarks,
-                           const HeadFrame& frame) {
+                           const HeadFrame& frame, const ExactMirror* mirror) {
   MuscleRig rig;
   rig.muscles = place_face_muscles(landmarks, frame);
   // The muscle's ends onto the skin: placed from landmarks alone they float
@@ -43,6 +63,7 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, cons
     m.falloff_start *= scale;
     m.falloff_end *= scale;
   }
+  if (mirror) mirror_right_from_left(rig.muscles.linear, *mirror);
   rig.fields = muscle_fields(mesh, skin, rig.muscles);
   return rig;
 }

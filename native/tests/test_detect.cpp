@@ -176,8 +176,8 @@ TEST_P(Accuracy, GeometricLandmarksNearTheReference) {
   const Reference ref = load_reference(head);
   const Detection& d = detection(head, poses().front());
   for (Landmark l : {Landmark::eye_outer_L, Landmark::eye_outer_R, Landmark::eye_inner_L, Landmark::eye_inner_R,
-                     Landmark::mouth_corner_L, Landmark::mouth_corner_R, Landmark::nose_tip, Landmark::ear_root_L,
-                     Landmark::ear_root_R}) {
+                     Landmark::mouth_corner_L, Landmark::mouth_corner_R, Landmark::nose_tip, Landmark::nose_wing_L,
+                     Landmark::nose_wing_R, Landmark::ear_root_L, Landmark::ear_root_R}) {
     const LandmarkPoint& p = d.landmarks[l];
     ASSERT_TRUE(ref[l]) << landmark_name(l);
     if (!p.found) {
@@ -186,7 +186,10 @@ TEST_P(Accuracy, GeometricLandmarksNearTheReference) {
     }
     const double nme = (p.position - *ref[l]).norm() / ref.iod();
     const bool ear = l == Landmark::ear_root_L || l == Landmark::ear_root_R;
-    EXPECT_LT(nme, ear ? 0.15 : 0.12) << head.name << ": " << landmark_name(l) << " off by " << 100 * nme << " % IOD at "
+    // (the wings within half the general limit: the wing's side is a sharp
+    // feature, and the groove-based point it replaced missed by 5-12 %)
+    const bool wing = l == Landmark::nose_wing_L || l == Landmark::nose_wing_R;
+    EXPECT_LT(nme, ear ? 0.15 : (wing ? 0.06 : 0.12)) << head.name << ": " << landmark_name(l) << " off by " << 100 * nme << " % IOD at "
                          << p.position.transpose() << " (reference " << ref[l]->transpose() << ")";
     EXPECT_GE(p.confidence, 0.0);
     EXPECT_LE(p.confidence, 1.0);

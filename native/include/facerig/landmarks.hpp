@@ -55,8 +55,7 @@ struct GeometricOptions {
   double mouth_seed_y = -0.23, mouth_radius = 0.16;
   double nose_wing_seed_x = 0.11, nose_wing_seed_y = -0.03, nose_wing_radius = 0.07;
   double nose_wing_low = -0.05, nose_wing_high = 0.02;  // heights (from the tip) where the wing is widest
-  double nose_wing_rim = 0.012;  // the wing's rim lies within this of the groove,
-  double nose_wing_lateral = 1;  // where it is the frontmost plus this times the most lateral
+  double nose_wing_facing = 0.9;  // the wing's side: facing outwards at least this share of the most outward
   double ear_radius = 0.33;      // region around the ear seed; its outer ring is skull
   double ear_height = 0.03;      // what stands this far out of the skull is ear,
   double ear_height_share = 0.0; // and at least this share of the ear's greatest height

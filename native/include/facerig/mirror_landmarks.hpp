@@ -14,6 +14,9 @@ struct ExactMirror {
   double misfit = 0;  // median distance from a mirrored skin vertex to the nearest skin vertex, in median edges
 };
 
+// p's mirror image across the plane (its normal unit, as exact_mirror gives it).
+Vec3 reflect(const Vec3& p, const ExactMirror& m);
+
 // The skin's mirror plane refined from the frame's by pairing mirrored
 // vertices with their nearest neighbours; found when the median misfit is
 // under `tolerance` median edges (a scan's is near one edge, a mirrored

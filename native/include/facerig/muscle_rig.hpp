@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "facerig/face_muscles.hpp"
+#include "facerig/mirror_landmarks.hpp"
 
 namespace facerig {
 
@@ -13,10 +14,11 @@ struct MuscleRig {
 
 // Places the muscles (place_face_muscles) and works out their fields over
 // the skin vertices (`skin`: the head's largest part; teeth, eyeballs and
-// other parts do not follow the muscles). Throws InputError as
-// place_face_muscles does.
+// other parts do not follow the muscles). With `mirror` (a skin that is its
+// own mirror image across it) every right muscle is the mirror image of its
+// left partner, ends and all. Throws InputError as place_face_muscles does.
 MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, const Landmarks& landmarks,
-                           const HeadFrame& frame);
+                           const HeadFrame& frame, const ExactMirror* mirror = nullptr);
 
 // The fields of muscles already placed (read back from a rig file, edited by
 // hand) over the skin vertices, in FaceMuscles' order.
