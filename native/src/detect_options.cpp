@@ -9,6 +9,7 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"eye_seed_x", &O::eye_seed_x},
       {"eye_seed_y", &O::eye_seed_y},
       {"eye_radius", &O::eye_radius},
+      {"eye_corner_band", &O::eye_corner_band},
       {"mouth_seed_y", &O::mouth_seed_y},
       {"mouth_radius", &O::mouth_radius},
       {"nose_wing_seed_x", &O::nose_wing_seed_x},

@@ -1,10 +1,38 @@
 // Eye corners: the two ends of the eye opening. The opening (lid margins,
 // or the slit of a closed eye) is where the surface folds fastest around the
 // eye seed; the widest horizontal run of such clusters is the opening and its
-// extremes along the left axis are the inner and outer corners.
+// extremes along the left axis, near its mid-line, are the inner and outer
+// corners.
+#include <cmath>
+
 #include "facerig/features.hpp"
 
 namespace facerig {
+namespace {
+
+// The slit's vertices within `band` of its mid-line (height as a straight
+// function of x across the eye, least squares), or all of them when none
+// is. The corners are where the lid margins meet on that line; the lid
+// crease and lashes that the fold search also finds run on up and out
+// beyond the outer corner (ICT: 3-8 % IOD above and outside it).
+std::vector<int> near_mid_line(const SearchContext& ctx, const std::vector<int>& slit, double band) {
+  if (slit.size() < 3) return slit;
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (int v : slit) {
+    const Vec3 l = ctx.local(v);
+    sx += l.x(), sy += l.y(), sxx += l.x() * l.x(), sxy += l.x() * l.y();
+  }
+  const double n = double(slit.size()), det = n * sxx - sx * sx;
+  const double slope = std::abs(det) > 0 ? (n * sxy - sx * sy) / det : 0, at0 = (sy - slope * sx) / n;
+  std::vector<int> out;
+  for (int v : slit) {
+    const Vec3 l = ctx.local(v);
+    if (std::abs(l.y() - (at0 + slope * l.x())) < band) out.push_back(v);
+  }
+  return out.empty() ? slit : out;
+}
+
+}  // namespace
 
 void find_eye_corners(const SearchContext& ctx, Landmarks& out) {
   const auto& o = ctx.options;
@@ -18,8 +46,9 @@ void find_eye_corners(const SearchContext& ctx, Landmarks& out) {
     }
     const std::vector<int> eye = widest_slit(ctx, s.region, s.clusters);
     trace(ctx, side > 0 ? "eye_L" : "eye_R", s.region, s.candidates, eye);
-    int in = eye.front(), ou = in;
-    for (int v : eye) {
+    const std::vector<int> ends = near_mid_line(ctx, eye, o.eye_corner_band * ctx.unit());
+    int in = ends.front(), ou = in;
+    for (int v : ends) {
       if (side * ctx.local(v).x() < side * ctx.local(in).x()) in = v;
       if (side * ctx.local(v).x() > side * ctx.local(ou).x()) ou = v;
     }

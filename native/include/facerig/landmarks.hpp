@@ -52,6 +52,7 @@ struct Landmarks {
 // quarter of the width below it, the ears at the sides.
 struct GeometricOptions {
   double eye_seed_x = 0.19, eye_seed_y = 0.20, eye_radius = 0.12;
+  double eye_corner_band = 0.02;  // the corners lie within this of the eye slit's mid-line
   double mouth_seed_y = -0.23, mouth_radius = 0.16;
   double nose_wing_seed_x = 0.11, nose_wing_seed_y = -0.03, nose_wing_radius = 0.07;
   double nose_wing_low = -0.05, nose_wing_high = 0.02;  // heights (from the tip) where the wing is widest
