@@ -63,7 +63,7 @@ struct GeometricOptions {
   double ear_min_length = 0.12;  // an ear is at least this tall
   double hinge_forward = 0.03;   // jaw hinge: this far in front of the ear's front edge,
   double hinge_drop = 0.01;      // and this far below the ear's lowest point,
-  double hinge_depth = 0.03;     // and up to this far inside the outermost surface there
+  double hinge_depth = 0.05;     // and up to this far inside the outermost surface there
   // The candidates are the fastest-folding vertices covering the share
   // 1 - candidate_quantile of the region's seen area (paper: normal
   // difference above a threshold; a share adapts it to every mesh's
