@@ -190,35 +190,38 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     at[v] = r < 2 * o.outer_reach * lid.radius ? chart(p, lid, f) : Chart{0, 0, r, r};  // (far: only r is looked at)
     outside[v] = r > clear;  // no other limit here: a limit would cut edges that look like rims
   }
-  // Which way the lid's outer surface is wound: its triangles face away from
-  // the eye's centre (most of those well beyond the rims do).
-  auto facing = [&](Eigen::Index t, const Eigen::Vector3i& c) {
-    const Vec3 a = mesh.vertices.row(c[0]).transpose(), b = mesh.vertices.row(c[1]).transpose(),
-               d = mesh.vertices.row(c[2]).transpose();
-    return double(topo.winding[t]) * (b - a).cross(d - a).dot((a + b + d) / 3 - lid.centre);
+  // The outer triangles near the eye (far from it no edge can be a rim:
+  // those lie within inner_reach, and leaving such triangles out cuts no rim
+  // candidate's neighbour), each with the way it faces: +1 away from the
+  // eye's centre, -1 towards it. The lid's outer surface is wound the way
+  // most of those well beyond the rims face.
+  struct Outer {
+    Eigen::Vector3i c;
+    int facing;
+    double farthest;
   };
+  std::vector<Outer> near;
   int away = 0;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
     const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
-    const double r = std::min({at[c[0]].r, at[c[1]].r, at[c[2]].r});
-    if (outside[c[0]] && outside[c[1]] && outside[c[2]] && r > o.inner_reach * lid.radius && r < o.outer_reach * lid.radius)
-      away += facing(t, c) > 0 ? 1 : facing(t, c) < 0 ? -1 : 0;
+    if (!outside[c[0]] || !outside[c[1]] || !outside[c[2]] || c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
+    const double nearest = std::min({at[c[0]].r, at[c[1]].r, at[c[2]].r});
+    if (nearest > o.outer_reach * lid.radius) continue;
+    const Vec3 p = mesh.vertices.row(c[0]).transpose(), q = mesh.vertices.row(c[1]).transpose(),
+               u = mesh.vertices.row(c[2]).transpose();
+    const double f = double(topo.winding[t]) * (q - p).cross(u - p).dot((p + q + u) / 3 - lid.centre);
+    near.push_back({c, f > 0 ? 1 : f < 0 ? -1 : 0, std::max({at[c[0]].r, at[c[1]].r, at[c[2]].r})});
+    if (nearest > o.inner_reach * lid.radius) away += near.back().facing;
   }
   // Edges of the outer triangles, and how many of those triangles share each.
+  // Skin hugging the eyeball and facing it is the socket's lining behind the
+  // lids, not their outer surface, even where it lies a little beyond the
+  // clearance: with it the rim would run round behind the lid.
   std::vector<long long> edges;
-  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
-    if (!outside[c[0]] || !outside[c[1]] || !outside[c[2]] || c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
-    // Far from the eye no edge can be a rim (those lie within inner_reach);
-    // leaving such triangles out cuts no rim candidate's neighbour.
-    if (std::min({at[c[0]].r, at[c[1]].r, at[c[2]].r}) > o.outer_reach * lid.radius) continue;
-    // Skin hugging the eyeball and facing it is the socket's lining behind
-    // the lids, not their outer surface, even where it lies a little beyond
-    // the clearance: with it the rim would run round behind the lid.
-    if (fitted && std::max({at[c[0]].r, at[c[1]].r, at[c[2]].r}) < o.lining_reach * lid.radius && facing(t, c) * away < 0)
-      continue;
+  for (const Outer& t : near) {
+    if (fitted && t.farthest < o.lining_reach * lid.radius && t.facing * away < 0) continue;
     for (int k = 0; k < 3; ++k) {
-      const int a = std::min(c[k], c[(k + 1) % 3]), b = std::max(c[k], c[(k + 1) % 3]);
+      const int a = std::min(t.c[k], t.c[(k + 1) % 3]), b = std::max(t.c[k], t.c[(k + 1) % 3]);
       edges.push_back(static_cast<long long>(a) * n + b);
     }
   }
