@@ -42,8 +42,9 @@ struct EyelidOptions {
   // that neighbouring vertices never turn very differently.
   int smoothing = 10;
   // Rounds of stiffening the triangles a full blink still turns over (each
-  // round one more ring: ICT's welded shells need dozens; 8 left 54 of
-  // ICT 7000's triangles turned over, 40 leave 34).
+  // round one more ring: ICT's welded shells need dozens; on ICT 7000, 8
+  // rounds left 54 triangles turned over where 40 left 34, measured before
+  // the rims stopped following the socket's lining).
   int unfold_rounds = 40;
 };
 
