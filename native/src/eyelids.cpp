@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 

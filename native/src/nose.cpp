@@ -3,7 +3,6 @@
 // of the wing, just in front of the alar groove that folds the nose into the
 // cheek.
 #include <algorithm>
-#include <cmath>
 
 #include "facerig/features.hpp"
 
