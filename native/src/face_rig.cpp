@@ -57,7 +57,7 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
   if (mirror.found)
     rig.notes.push_back("the skin is mirror-symmetric: landmark pairs averaged with their mirror images, the frame "
                         "put on the mirror plane");
-  rig.muscles = build_muscle_rig(mesh, skin, used, rig.frame, mirror.found ? &mirror : nullptr);
+  rig.muscles = build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr);
   rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw);
   rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids, mirror.found ? &mirror : nullptr);
   rig.landmarks = rig.muscles.muscles.placed;

@@ -3,9 +3,15 @@
 #include <cmath>
 #include <string>
 
+#include "facerig/unfold_field.hpp"
+
 namespace facerig {
 
 namespace {
+
+// Rounds of unfold_field: a fold a field's own sampling makes goes within a
+// few (the scan, ICT: 1-3); the cap bounds a pathological mesh.
+constexpr int kUnfoldRounds = 30;
 
 // The skin vertex nearest p.
 Vec3 on_skin(const Mesh& mesh, const std::vector<char>& skin, const Vec3& p) {
@@ -40,8 +46,8 @@ void mirror_right_from_left(std::vector<LinearMuscle>& muscles, const ExactMirro
 
 }  // namespace
 
-MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, const Landmarks& landmarks,
-                           const HeadFrame& frame, const ExactMirror* mirror) {
+MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                           const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror) {
   MuscleRig rig;
   rig.muscles = place_face_muscles(landmarks, frame);
   // The muscle's ends onto the skin: placed from landmarks alone they float
@@ -64,14 +70,16 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, cons
     m.falloff_end *= scale;
   }
   if (mirror) mirror_right_from_left(rig.muscles.linear, *mirror);
-  rig.fields = muscle_fields(mesh, skin, rig.muscles);
+  rig.fields = muscle_fields(mesh, topo, skin, rig.muscles);
   return rig;
 }
 
-std::vector<MuscleField> muscle_fields(const Mesh& mesh, const std::vector<char>& skin, const FaceMuscles& muscles) {
+std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                                       const FaceMuscles& muscles) {
   std::vector<MuscleField> fields;
   for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
+  for (MuscleField& f : fields) unfold_field(f, mesh, topo, kUnfoldRounds);
   return fields;
 }
 

@@ -170,7 +170,7 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
     throw InputError(std::string("rig file is incomplete: ") + e.what());
   }
   const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
-  rig.muscles.fields = muscle_fields(mesh, skin_of_frame(mesh, topo, rig.frame), rig.muscles.muscles);
+  rig.muscles.fields = muscle_fields(mesh, topo, skin_of_frame(mesh, topo, rig.frame), rig.muscles.muscles);
   return rig;
 }
 

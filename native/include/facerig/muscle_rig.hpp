@@ -17,11 +17,14 @@ struct MuscleRig {
 // other parts do not follow the muscles). With `mirror` (a skin that is its
 // own mirror image across it) every right muscle is the mirror image of its
 // left partner, ends and all. Throws InputError as place_face_muscles does.
-MuscleRig build_muscle_rig(const Mesh& mesh, const std::vector<char>& skin, const Landmarks& landmarks,
-                           const HeadFrame& frame, const ExactMirror* mirror = nullptr);
+MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                           const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror = nullptr);
 
 // The fields of muscles already placed (read back from a rig file, edited by
-// hand) over the skin vertices, in FaceMuscles' order.
-std::vector<MuscleField> muscle_fields(const Mesh& mesh, const std::vector<char>& skin, const FaceMuscles& muscles);
+// hand) over the skin vertices, in FaceMuscles' order, each unfolded
+// (unfold_field): at full contraction no muscle on its own turns a triangle
+// over.
+std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                                       const FaceMuscles& muscles);
 
 }  // namespace facerig

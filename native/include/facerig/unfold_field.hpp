@@ -1,0 +1,29 @@
+#pragma once
+// A muscle's field made gentle enough that it never turns a triangle over.
+#include "facerig/mesh.hpp"
+#include "facerig/muscle_models.hpp"
+#include "facerig/topology.hpp"
+
+namespace facerig {
+
+// Where the field at full contraction (rest + displacement) would turn a
+// triangle over, its corners' displacements are averaged with their
+// neighbours' (those outside the field count as still and stay so), round
+// by round until no triangle it reaches turns over, for up to `rounds`
+// rounds; then, where folds are left, up to `rounds` more that also damp
+// the corners and the ring round them.
+//
+// Why: a narrow cone (levator labii alaeque nasi's 18 degrees) spans one or
+// two triangles of a coarse mesh, so a vertex near its axis moves several
+// times as far as its neighbour an edge away, and a triangle laid along the
+// pull folds (the scan, ICT heads, in disgust). Only vertices near such
+// triangles change; the field still reaches only the vertices it reached.
+// Each muscle on its own: two that overlap (levator labii and its alaeque
+// nasi part) can still fold a triangle between them.
+//
+// Inputs: `field` over the vertices of `mesh` at rest (copies welded by
+// `topo` move alike and stay so).
+// Returns how many triangles still turn over (0 when it succeeded).
+int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int rounds);
+
+}  // namespace facerig

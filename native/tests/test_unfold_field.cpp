@@ -1,0 +1,96 @@
+// unfold_field: a muscle's field that would turn triangles over is eased
+// until none does, and nothing it did not reach starts to move.
+#include <gtest/gtest.h>
+
+#include "facerig/unfold_field.hpp"
+#include "test_meshes.hpp"
+
+namespace facerig {
+namespace {
+using namespace testing;
+
+// The triangles of `mesh` that rest + field turns over.
+int folds(const Mesh& mesh, const MuscleField& f) {
+  Points x = mesh.vertices;
+  for (size_t i = 0; i < f.vertices.size(); ++i) x.row(f.vertices[i]) += f.displacement[i].transpose();
+  int count = 0;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    auto n = [&](const Points& p) {
+      const Vec3 a = p.row(mesh.triangles(t, 0)).transpose();
+      return Vec3((p.row(mesh.triangles(t, 1)).transpose() - a).cross(p.row(mesh.triangles(t, 2)).transpose() - a));
+    };
+    count += n(mesh.vertices).dot(n(x)) <= 0;
+  }
+  return count;
+}
+
+// Every vertex of the grid within `radius` of the centre, displaced by `at`.
+template <class F>
+MuscleField field_on(const Mesh& mesh, double radius, F&& at) {
+  MuscleField f;
+  f.name = "test";
+  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
+    const Vec3 p = mesh.vertices.row(v).transpose();
+    if (p.norm() < radius) {
+      f.vertices.push_back(static_cast<int>(v));
+      f.displacement.push_back(at(p));
+    }
+  }
+  return f;
+}
+
+TEST(UnfoldField, LeavesAFieldThatFoldsNothingAsItIs) {
+  const Mesh grid = flat_grid(21, 1.0);  // edges 0.1
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField f = field_on(grid, 0.5, [](const Vec3& p) { return Vec3(0.3 * (0.5 - p.norm()), 0, 0); });
+  const MuscleField before = f;
+  ASSERT_EQ(folds(grid, f), 0);
+  EXPECT_EQ(unfold_field(f, grid, topo, 30), 0);
+  for (size_t i = 0; i < f.vertices.size(); ++i) EXPECT_EQ(f.displacement[i], before.displacement[i]);
+}
+
+TEST(UnfoldField, EvensOutASpikeThatFolds) {
+  // One vertex pulled 1.5 edges sideways: over its neighbour, as a narrow
+  // cone does on a coarse mesh.
+  const Mesh grid = flat_grid(21, 1.0);
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField f = field_on(grid, 0.25, [](const Vec3& p) { return p.norm() < 1e-9 ? Vec3(0.15, 0, 0) : Vec3(0.01, 0, 0); });
+  ASSERT_GT(folds(grid, f), 0);
+  const std::vector<int> reached = f.vertices;
+  EXPECT_EQ(unfold_field(f, grid, topo, 30), 0);
+  EXPECT_EQ(folds(grid, f), 0);
+  EXPECT_EQ(f.vertices, reached);  // nothing new moves
+  // The pull is eased, not dropped: the centre still moves the most.
+  double most = 0;
+  for (size_t i = 0; i < f.vertices.size(); ++i) most = std::max(most, f.displacement[i].norm());
+  EXPECT_GT(most, 0.02);
+}
+
+TEST(UnfoldField, DampsAnEvenCompressionPastZero) {
+  // u = -1.5 x along x: every triangle inside turns over, and averaging
+  // alone cannot change a field that changes at an even rate.
+  const Mesh grid = flat_grid(21, 1.0);
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField f = field_on(grid, 0.6, [](const Vec3& p) { return Vec3(-1.5 * p.x(), 0, 0); });
+  ASSERT_GT(folds(grid, f), 50);
+  EXPECT_EQ(unfold_field(f, grid, topo, 30), 0);
+  EXPECT_EQ(folds(grid, f), 0);
+}
+
+TEST(UnfoldField, CopiesOfAVertexMoveAlike) {
+  // A square fan round a centre vertex that a UV seam splits into two copies.
+  const Mesh fan = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, 0}},
+                             {{0, 1, 2}, {0, 2, 3}, {5, 3, 4}, {5, 4, 1}});
+  const Topology topo = build_topology(fan, 1e-9);
+  ASSERT_EQ(topo.representative[5], topo.representative[0]);
+  MuscleField f;
+  f.vertices = {0, 5};
+  f.displacement = {Vec3(1.5, 0, 0), Vec3(1.5, 0, 0)};  // past the corner at x = 1
+  ASSERT_GT(folds(fan, f), 0);
+  EXPECT_EQ(unfold_field(f, fan, topo, 30), 0);
+  EXPECT_EQ(folds(fan, f), 0);
+  EXPECT_EQ(f.displacement[0], f.displacement[1]);
+}
+
+}  // namespace
+}  // namespace facerig
