@@ -132,9 +132,12 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // Zygomatic minor: from the cheekbone below the outer eye to the upper lip's outer third.
   add("zygomatic_minor", lerp(ear, face.eye_outer(s), 0.55) + face.offset(s, 0, -0.10, 0), lerp(mouth, up, 0.35),
       {20, 0.7, 1.15, 0.12});
-  // Levator labii superioris: from below the eye (infraorbital margin) to the upper lip.
+  // Levator labii superioris: from below the eye (infraorbital margin) to the
+  // upper lip. A 25 degree cone: the lip's centre rises with the rest of it
+  // (at 20 degrees an upper lip standing forwards, ICT 7010's, rose 0.4 %
+  // IOD in disgust).
   add("levator_labii_superioris", face.eye_centre(s) + face.offset(s, 0, -0.07, 0), lerp(up, mouth, 0.4),
-      {20, 0.7, 1.15, 0.22});
+      {25, 0.7, 1.15, 0.22});
   // Its alaeque nasi part: beside the nose bridge down to the wing (and the lip beneath).
   add("levator_labii_alaeque_nasi", face.eye_inner(s) + face.offset(s, -0.01, -0.03, 0), wing, {18, 0.7, 1.3, 0.18});
   // Nasalis (paper: from the nose wing and tip): across the side of the nose.
