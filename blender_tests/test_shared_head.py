@@ -6,6 +6,7 @@ from facerig import api
 
 NOSE_TOLERANCE = 0.03
 POINT_TOLERANCE = 0.30   # a loose tripwire for a real scan
+EAR_TOLERANCE = 0.12     # the product's bar for every point
 
 
 class SharedHeadTest(unittest.TestCase):
@@ -26,6 +27,20 @@ class SharedHeadTest(unittest.TestCase):
         too_far = {n: ("missing" if e is None else "%.1f %%" % (100 * e))
                    for n, e in errors.items() if e is None or e > POINT_TOLERANCE}
         self.assertEqual(too_far, {})
+
+    def test_ear_roots_of_large_ears(self):
+        # ICT 1002's and 1018's skulls bulge behind their large ears enough to
+        # join the ear's patch above the helix; the root, at the ear's
+        # mid-height, was found 12-18 % IOD too high.
+        for obj_path, ref_path in helpers.ict_textured_heads((1002, 1018)):
+            helpers.fresh_scene()
+            head = helpers.import_obj(obj_path)
+            found = helpers.world_landmarks(api.detect_landmarks(head), head)
+            errors = helpers.landmark_errors(found, helpers.reference_points(ref_path), ("ear_root_L", "ear_root_R"))
+            helpers.print_errors(obj_path, errors)
+            for name, e in errors.items():
+                self.assertIsNotNone(e, name)
+                self.assertLess(e, EAR_TOLERANCE, "%s %s" % (obj_path, name))
 
 
 if __name__ == "__main__":

@@ -21,6 +21,7 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"ear_radius", &O::ear_radius},
       {"ear_height", &O::ear_height},
       {"ear_height_share", &O::ear_height_share},
+      {"ear_top_share", &O::ear_top_share},
       {"ear_min_length", &O::ear_min_length},
       {"hinge_forward", &O::hinge_forward},
       {"hinge_drop", &O::hinge_drop},

@@ -139,13 +139,18 @@ void find_ears(const SearchContext& ctx, Landmarks& out) {
     const GrownRegion patch = grow_region(ctx.mesh, ctx.analysis.topology, region.vertices[top], radius, &raised);
     std::vector<char> in_ear(raised.size(), 0);
     for (int v : patch.vertices) in_ear[v] = 1;
+    // Its top is that of what stands out clearly (ear_top_share of the
+    // greatest height): the skull behind a large ear can bulge past the
+    // threshold and join the patch above the helix (ICT 1002, 1018), while
+    // the lobe, which stands out least, still sets the bottom.
     std::vector<int> ear;
-    for (int v : region.vertices)
-      if (in_ear[v]) ear.push_back(v);
     double lo = 1e300, hi = -1e300;
-    for (int v : ear) {
+    for (size_t i = 0; i < region.vertices.size(); ++i) {
+      const int v = region.vertices[i];
+      if (!in_ear[v]) continue;
+      ear.push_back(v);
       lo = std::min(lo, ctx.local(v).y());
-      hi = std::max(hi, ctx.local(v).y());
+      if (h[i] >= o.ear_top_share * h[top]) hi = std::max(hi, ctx.local(v).y());
     }
     if (ear.size() < 8 || hi - lo < o.ear_min_length * ctx.unit()) {
       out[root] = out[hinge] = missing("no ear stands out at the side of the head");

@@ -60,6 +60,7 @@ struct GeometricOptions {
   double ear_radius = 0.33;      // region around the ear seed; its outer ring is skull
   double ear_height = 0.03;      // what stands this far out of the skull is ear,
   double ear_height_share = 0.0; // and at least this share of the ear's greatest height
+  double ear_top_share = 0.3;    // the ear's top: the highest part standing out this share of its greatest height
   double ear_min_length = 0.12;  // an ear is at least this tall
   double hinge_forward = 0.03;   // jaw hinge: this far in front of the ear's front edge,
   double hinge_drop = 0.01;      // and this far below the ear's lowest point,
