@@ -109,6 +109,21 @@ Eigen::Vector2d fit_line(const SearchContext& ctx, const std::vector<int>& membe
   return A.colPivHouseholderQr().solve(y);
 }
 
+// The slit's line: fitted once the slit is wider than it is tall, and
+// until then level through its mean height (a slit runs across the face; a
+// short piece of one, the cluster at an eye's inner corner on a coarse mesh,
+// can be taller than wide and its fitted line points anywhere: MediaPipe's
+// mask left its outer corner 25 % IOD short).
+Eigen::Vector2d slit_line(const SearchContext& ctx, const std::vector<int>& slit, const Span& across) {
+  double lo = 1e300, hi = -1e300, mean = 0;
+  for (int v : slit) {
+    const double y = ctx.local(v).y();
+    lo = std::min(lo, y), hi = std::max(hi, y), mean += y;
+  }
+  if (across.hi - across.lo > hi - lo) return fit_line(ctx, slit);
+  return {mean / static_cast<double>(slit.size()), 0.0};
+}
+
 }  // namespace
 
 std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters) {
@@ -126,8 +141,8 @@ std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region
   const double gap = std::max(ctx.options.slit_gap * ctx.unit(), ctx.options.slit_gap_edges * median_edge(ctx, region));
   for (bool grew = true; grew;) {
     grew = false;
-    const Eigen::Vector2d line = fit_line(ctx, slit);
     const Span s = span_of(ctx, slit);
+    const Eigen::Vector2d line = slit_line(ctx, slit, s);
     for (size_t i = 0; i < clusters.size(); ++i) {
       if (used[i]) continue;
       const Span c = span_of(ctx, clusters[i].members);

@@ -270,6 +270,21 @@ TEST(MediaPipeFace, HasNoEarsAndSaysWhy) {
   EXPECT_LT((tip.position - *ref[Landmark::nose_tip]).norm() / ref.iod(), 0.08);
 }
 
+TEST(MediaPipeFace, EyeCornersOnACoarseMask) {
+  // 468 vertices, the eyes closed over by triangles: only a few vertices at
+  // each end of the opening fold sharply, and the short piece at the inner
+  // corner is taller than wide. The outer corners were found on it, 25 %
+  // IOD short of where they are.
+  FACERIG_REQUIRE_HEAD(kMediaPipe);
+  const Detection d = detect_landmarks(*load_head(kMediaPipe));
+  const Reference ref = load_reference(kMediaPipe);
+  for (Landmark l : {Landmark::eye_outer_L, Landmark::eye_outer_R, Landmark::eye_inner_L, Landmark::eye_inner_R}) {
+    const LandmarkPoint& p = d.landmarks[l];
+    ASSERT_TRUE(p.found) << landmark_name(l) << ": " << p.reason;
+    EXPECT_LT((p.position - *ref[l]).norm() / ref.iod(), 0.06) << landmark_name(l);
+  }
+}
+
 TEST(Landmarks, NamesRoundTrip) {
   for (int i = 0; i < kLandmarkCount; ++i) {
     const Landmark l = static_cast<Landmark>(i);
