@@ -16,6 +16,9 @@ constexpr const char* kFitted = "eyeball part";
 // eyelid_gap leaves out this share of the opening at each corner, and the
 // turns ease in over it.
 constexpr double kGapTrim = 0.05;
+// Lid skin facing away from the eye counts as its outer surface down to
+// this share of the eyeball's radius inside the sphere (find_rims).
+constexpr double kPressed = 0.01;
 constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)
 
 // A vertex in the eye's chart: along the axis, the angle about it (0 straight
@@ -198,20 +201,36 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     Eigen::Vector3i c;
     int facing;
     double farthest;
+    bool clear;  // every corner outside the eyeball's clearance
+    double nearest;
   };
   std::vector<Outer> near;
   int away = 0;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
     const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
-    if (!outside[c[0]] || !outside[c[1]] || !outside[c[2]] || c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
+    if (!lid_skin[c[0]] || !lid_skin[c[1]] || !lid_skin[c[2]] || c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
     const double nearest = std::min({at[c[0]].r, at[c[1]].r, at[c[2]].r});
     if (nearest > o.outer_reach * lid.radius) continue;
     const Vec3 p = mesh.vertices.row(c[0]).transpose(), q = mesh.vertices.row(c[1]).transpose(),
                u = mesh.vertices.row(c[2]).transpose();
     const double f = double(topo.winding[t]) * (q - p).cross(u - p).dot((p + q + u) / 3 - lid.centre);
-    near.push_back({c, f > 0 ? 1 : f < 0 ? -1 : 0, std::max({at[c[0]].r, at[c[1]].r, at[c[2]].r})});
-    if (nearest > o.inner_reach * lid.radius) away += near.back().facing;
+    near.push_back({c, f > 0 ? 1 : f < 0 ? -1 : 0, std::max({at[c[0]].r, at[c[1]].r, at[c[2]].r}),
+                    outside[c[0]] && outside[c[1]] && outside[c[2]], nearest});
+    if (nearest > o.inner_reach * lid.radius && near.back().clear) away += near.back().facing;
   }
+  // Lid skin within the clearance that faces away from the eye is still the
+  // lids' outer surface, unless it lies kPressed or more inside the sphere:
+  // ICT's identities press the lower lid onto the eyeball towards the outer
+  // corner (7008: about 60 triangles a side), and with those left out the
+  // rim ran round them and the lid closed over a zigzag (full-blink folds
+  // over ICT 7000-7011 948 -> 751, 7011's gap 1.34 -> 0.89 % IOD). Taken
+  // from deeper in (5-10 % of the radius), the caruncle's skin joined the
+  // rims and their steep runs there left gaps of 1-3 %.
+  near.erase(std::remove_if(near.begin(), near.end(),
+                            [&](const Outer& t) {
+                              return !t.clear && (t.facing * away <= 0 || t.nearest < (1 - kPressed) * lid.radius);
+                            }),
+             near.end());
   // Edges of the outer triangles, and how many of those triangles share each.
   // Skin hugging the eyeball and facing it is the socket's lining behind the
   // lids, not their outer surface, even where it lies a little beyond the
