@@ -17,17 +17,11 @@ namespace {
 // beyond the outer corner (ICT: 3-8 % IOD above and outside it).
 std::vector<int> near_mid_line(const SearchContext& ctx, const std::vector<int>& slit, double band) {
   if (slit.size() < 3) return slit;
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (int v : slit) {
-    const Vec3 l = ctx.local(v);
-    sx += l.x(), sy += l.y(), sxx += l.x() * l.x(), sxy += l.x() * l.y();
-  }
-  const double n = double(slit.size()), det = n * sxx - sx * sx;
-  const double slope = std::abs(det) > 0 ? (n * sxy - sx * sy) / det : 0, at0 = (sy - slope * sx) / n;
+  const Eigen::Vector2d line = fit_line(ctx, slit);
   std::vector<int> out;
   for (int v : slit) {
     const Vec3 l = ctx.local(v);
-    if (std::abs(l.y() - (at0 + slope * l.x())) < band) out.push_back(v);
+    if (std::abs(l.y() - (line[0] + line[1] * l.x())) < band) out.push_back(v);
   }
   return out.empty() ? slit : out;
 }

@@ -96,7 +96,8 @@ Span span_of(const SearchContext& ctx, const std::vector<int>& members) {
   return s;
 }
 
-// Least-squares line y = a + b x through the members (frame-local).
+}  // namespace
+
 Eigen::Vector2d fit_line(const SearchContext& ctx, const std::vector<int>& members) {
   Eigen::MatrixXd A(members.size(), 2);
   Eigen::VectorXd y(members.size());
@@ -108,6 +109,8 @@ Eigen::Vector2d fit_line(const SearchContext& ctx, const std::vector<int>& membe
   if (members.size() < 3) return {y.mean(), 0.0};
   return A.colPivHouseholderQr().solve(y);
 }
+
+namespace {
 
 // The slit's line: fitted once the slit is wider than it is tall, and
 // until then level through its mean height (a slit runs across the face; a

@@ -54,6 +54,9 @@ std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegi
 // allowed between pieces grows to a few of its edges, since a slit's flat
 // middle there has no vertex that folds at all.
 std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters);
+// Least-squares line y = a + b x through the members (frame-local); the
+// level line through their mean height for fewer than 3.
+Eigen::Vector2d fit_line(const SearchContext& ctx, const std::vector<int>& members);
 // The median edge length of the region's vertices.
 double median_edge(const SearchContext& ctx, const GrownRegion& region);
 
