@@ -9,8 +9,9 @@ namespace facerig {
 
 namespace {
 
-// Rounds of unfold_field: a fold a field's own sampling makes goes within a
-// few (the scan, ICT: 1-3); the cap bounds a pathological mesh.
+// Rounds of unfold_field: the folds a field makes on its own went within
+// 1-5 rounds on the 16 heads checked (sample head, scan, MediaPipe, ICT
+// neutral and 7000-7011); the cap bounds a pathological mesh.
 constexpr int kUnfoldRounds = 30;
 
 // The skin vertex nearest p.

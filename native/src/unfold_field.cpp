@@ -11,7 +11,7 @@ namespace {
 // mean and moves it a little less: averaging alone evens out a spike, but
 // leaves a field that changes at an even rate as it is, and such a field
 // still folds a triangle lying steeply across it (inside the upper lip:
-// ICT 7009's levator labii).
+// ICT 7009's levator labii superioris, when its cone was 20 degrees).
 constexpr double kDamping = 0.8;
 
 }  // namespace
