@@ -38,7 +38,9 @@ SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
     double angle[3], cot[3];
     for (int c = 0; c < 3; ++c) {
       const Vec3 u = p[(c + 1) % 3] - p[c], v = p[(c + 2) % 3] - p[c];
-      angle[c] = corner_angle(u, v);
+      // The angles of a triangle sum to pi: one atan2 in three saved (they
+      // were 5 % of the detector's time on the scan).
+      angle[c] = c < 2 ? corner_angle(u, v) : std::max(0.0, M_PI - angle[0] - angle[1]);
       cot[c] = cotangent(u, v);
     }
     const bool obtuse = angle[0] > M_PI / 2 || angle[1] > M_PI / 2 || angle[2] > M_PI / 2;
