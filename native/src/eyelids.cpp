@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -42,8 +43,8 @@ double fade(double t) {
 
 // Where along the axis both rims run (from the later start to the earlier
 // end of the two, over their vertices at x): the span a blink closes and
-// eyelid_gap measures. A turn keeps each vertex's place along the axis, so
-// the span is the same at rest and closed.
+// eyelid_gap measures. The rims' ends keep their place along the axis (only
+// vertices between them slide), so the span is the same at rest and closed.
 std::pair<double, double> rims_span(const Points& x, const Eyelid& lid) {
   auto range = [&](const std::vector<int>& rim) {
     double lo = HUGE_VAL, hi = -HUGE_VAL;
@@ -343,37 +344,43 @@ bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid&
   return true;
 }
 
-// A lid's turns and stretches by representative vertex (0 off the lid), so
+// What a full blink does to one vertex.
+struct Motion {
+  double turn = 0, stretch = 0, slide = 0;
+  Motion& operator+=(const Motion& o) { return turn += o.turn, stretch += o.stretch, slide += o.slide, *this; }
+  Motion operator*(double k) const { return {turn * k, stretch * k, slide * k}; }
+  Motion operator+(const Motion& o) const { return Motion(*this) += o; }
+};
+
+// A lid's motions by representative vertex (none off the lid), so
 // neighbours can be averaged.
 struct LidValues {
-  std::vector<double> turn, stretch;
+  std::vector<Motion> at;
 
-  LidValues(const Eyelid& lid, const Topology& topo)
-      : turn(static_cast<size_t>(topo.vertex_count()), 0.0), stretch(turn) {
-    for (size_t i = 0; i < lid.vertices.size(); ++i) {
-      turn[topo.representative[lid.vertices[i]]] = lid.turn[i];
-      stretch[topo.representative[lid.vertices[i]]] = lid.stretch[i];
-    }
+  LidValues(const Eyelid& lid, const Topology& topo) : at(static_cast<size_t>(topo.vertex_count())) {
+    for (size_t i = 0; i < lid.vertices.size(); ++i)
+      at[topo.representative[lid.vertices[i]]] = {lid.turn[i], lid.stretch[i], lid.slide[i]};
   }
-  // The mean over the one-ring of representative r: (turn, stretch).
-  std::pair<double, double> around(const Topology& topo, int r) const {
-    double t = 0, st = 0;
+  // The mean over the one-ring of representative r.
+  Motion around(const Topology& topo, int r) const {
+    Motion sum;
     int n = 0;
-    topo.for_each_neighbour(r, [&](int u) { t += turn[u], st += stretch[u], ++n; });
-    return n ? std::pair{t / n, st / n} : std::pair{turn[r], stretch[r]};
+    topo.for_each_neighbour(r, [&](int u) { sum += at[u], ++n; });
+    return n ? sum * (1.0 / n) : at[r];
   }
   // Back into the lid (copies take their representative's values), each
   // stretch no less than `least(vertex)`.
   template <class Least> void store(Eyelid& lid, const Topology& topo, Least&& least) const {
     for (size_t i = 0; i < lid.vertices.size(); ++i) {
-      const int r = topo.representative[lid.vertices[i]];
-      lid.turn[i] = turn[r];
-      lid.stretch[i] = std::max(stretch[r], least(lid.vertices[i]));
+      const Motion& m = at[topo.representative[lid.vertices[i]]];
+      lid.turn[i] = m.turn;
+      lid.stretch[i] = std::max(m.stretch, least(lid.vertices[i]));
+      lid.slide[i] = m.slide;
     }
   }
 };
 
-// A few rounds of averaging each lid vertex's turn and stretch with its
+// A few rounds of averaging each lid vertex's motion with its
 // neighbours' (0 beyond the lids), the rims held: the turn is worked out
 // vertex by vertex from the chart, and where it changes fast between
 // neighbours (the corners, the shells and lashes welded to the margins) the
@@ -385,9 +392,7 @@ void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std
     LidValues next = values;
     for (int v : lid.vertices) {
       if (topo.representative[v] != v || rim.count(v)) continue;
-      const auto [t, st] = values.around(topo, v);
-      next.turn[v] = 0.5 * (values.turn[v] + t);
-      next.stretch[v] = 0.5 * (values.stretch[v] + st);
+      next.at[v] = (values.at[v] + values.around(topo, v)) * 0.5;
     }
     values = std::move(next);
   }
@@ -400,61 +405,123 @@ void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std
   });
 }
 
+// The triangles with a lid vertex: the only ones a blink can turn over.
+std::vector<Eigen::Index> lid_triangles(const Eyelid& lid, const Mesh& mesh) {
+  const std::unordered_set<int> on_lid(lid.vertices.begin(), lid.vertices.end());
+  std::vector<Eigen::Index> out;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+    if (on_lid.count(mesh.triangles(t, 0)) || on_lid.count(mesh.triangles(t, 1)) || on_lid.count(mesh.triangles(t, 2)))
+      out.push_back(t);
+  return out;
+}
+
+// Whether triangle t, not degenerate as modelled, faces the other way at x.
+bool turned_over(const Mesh& mesh, const Points& x, Eigen::Index t) {
+  auto normal = [&](const Points& p) {
+    const Vec3 a = p.row(mesh.triangles(t, 0)).transpose(), b = p.row(mesh.triangles(t, 1)).transpose(),
+               c = p.row(mesh.triangles(t, 2)).transpose();
+    return Vec3((b - a).cross(c - a));
+  };
+  const Vec3 before = normal(mesh.vertices);
+  return before.squaredNorm() > 0 && before.dot(normal(x)) <= 0;
+}
+
 // Where a full blink still turns a triangle over, it is made to turn as
-// one piece: its vertices take one turn and stretch (a turn about the axis
-// and a scaling away from it, which cannot turn a triangle over), that of
-// its rim vertices where it has some, which keep meeting the other rim, and
-// else the mean of its corners (0 off the lid). A triangle with all its
+// one piece: its vertices take one turn, stretch and slide (a turn about
+// the axis, a scaling away from it and a shift along it, which cannot turn
+// a triangle over), that of its rim vertices where it has some, which keep
+// meeting the other rim, and else the mean of its corners (0 off the lid). A triangle with all its
 // corners on the rim (where the rim zigzags) is laid onto the meeting line
 // otherwise, and turns over as often as not there. A vertex in several such
 // triangles takes the mean of what they ask. Again, until none turns over or
 // the rounds run out: each round stiffens one more ring round the crease
 // (the eye's corners, the margins the eye shells are welded to).
 void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds) {
-  const std::unordered_set<int> on_lid(lid.vertices.begin(), lid.vertices.end());
-  std::vector<Eigen::Index> near;  // triangles with a lid vertex
-  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
-    if (on_lid.count(mesh.triangles(t, 0)) || on_lid.count(mesh.triangles(t, 1)) || on_lid.count(mesh.triangles(t, 2)))
-      near.push_back(t);
-  auto normal = [&](const Points& x, Eigen::Index t) {
-    const Vec3 a = x.row(mesh.triangles(t, 0)).transpose(), b = x.row(mesh.triangles(t, 1)).transpose(),
-               c = x.row(mesh.triangles(t, 2)).transpose();
-    return Vec3((b - a).cross(c - a));
-  };
+  const std::vector<Eigen::Index> near = lid_triangles(lid, mesh);
   for (int round = 0; round < rounds; ++round) {
     Points x = mesh.vertices;
     blink(x, lid, 1.0);
     LidValues values(lid, topo);
     struct Ask {
-      double turn = 0, stretch = 0;
+      Motion sum;
       int count = 0;
     };
     std::unordered_map<int, Ask> asks;  // by representative
     for (Eigen::Index t : near) {
-      const Vec3 before = normal(mesh.vertices, t);
-      if (!(before.squaredNorm() > 0 && before.dot(normal(x, t)) <= 0)) continue;
+      if (!turned_over(mesh, x, t)) continue;
       int r[3], on_rim = 0;
       for (int k = 0; k < 3; ++k) on_rim += rim.count(r[k] = topo.representative[mesh.triangles(t, k)]) ? 1 : 0;
       const bool anchored = on_rim > 0;
-      double turn = 0, stretch = 0;
+      Motion shared;
       for (int k : r)
-        if (!anchored || rim.count(k)) turn += values.turn[k], stretch += values.stretch[k];
-      const int anchors = anchored ? on_rim : 3;
+        if (!anchored || rim.count(k)) shared += values.at[k];
+      shared = shared * (1.0 / (anchored ? on_rim : 3));
       for (int k : r)
         if (!anchored || !rim.count(k)) {
           Ask& a = asks[k];
-          a.turn += turn / anchors;
-          a.stretch += stretch / anchors;
+          a.sum += shared;
           ++a.count;
         }
     }
     if (asks.empty()) return;
-    for (const auto& [r, a] : asks) {
-      values.turn[r] = a.turn / a.count;
-      values.stretch[r] = a.stretch / a.count;
-    }
+    for (const auto& [r, a] : asks) values.at[r] = a.sum * (1.0 / a.count);
     // (no nearer the eyeball than as modelled where stiffened)
     values.store(lid, topo, [&](int v) { return asks.count(topo.representative[v]) ? 0.0 : -1.0; });
+  }
+}
+
+// What a full blink still turns over after `unfold`, untangled in the
+// closed lid: each lid vertex of such a triangle goes half way to the mean
+// of its neighbours' closed places, as Laplacian untangling does, and takes
+// the motion that puts it there (turn, stretch and slide are the closed
+// place's coordinates about the axis: any place can be reached). A rim
+// vertex only slides along the line where the rims meet
+// (`meeting_point(s)`, empty where the rims do not close fully), so that
+// it still meets the other rim, and only from where they do (the rims'
+// ends stay). Nothing goes nearer the eye's centre than
+// `lid_limit`, nor than it was. Again, until none turns over or the rounds
+// run out. Stiffening alone cannot mend a triangle held by rim vertices
+// that a blink lays onto one line in the wrong order, nor skin squeezed
+// between the rims.
+template <class MeetingPoint>
+void untangle(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds,
+              double lid_limit, MeetingPoint&& meeting_point) {
+  const std::vector<Eigen::Index> near = lid_triangles(lid, mesh);
+  std::unordered_set<int> on_lid;
+  for (int v : lid.vertices) on_lid.insert(topo.representative[v]);
+  for (int round = 0; round < rounds; ++round) {
+    Points x = mesh.vertices;
+    blink(x, lid, 1.0);
+    std::unordered_set<int> loose;
+    for (Eigen::Index t : near)
+      if (turned_over(mesh, x, t))
+        for (int k = 0; k < 3; ++k) {
+          const int r = topo.representative[mesh.triangles(t, k)];
+          if (on_lid.count(r)) loose.insert(r);
+        }
+    if (loose.empty()) return;
+    LidValues values(lid, topo);
+    for (int r : loose) {
+      Vec3 mean = Vec3::Zero();
+      int n = 0;
+      topo.for_each_neighbour(r, [&](int u) { mean += x.row(u).transpose(), ++n; });
+      if (n == 0) continue;
+      const Vec3 d0 = mesh.vertices.row(r).transpose() - lid.centre;
+      Vec3 d1 = 0.5 * (x.row(r).transpose() + mean / n) - lid.centre;
+      if (rim.count(r)) {
+        const std::optional<Vec3> on_line = meeting_point(d1.dot(lid.axis));
+        if (!on_line || !meeting_point(d0.dot(lid.axis))) continue;
+        d1 = *on_line - lid.centre;
+      }
+      const double s0 = d0.dot(lid.axis), s1 = d1.dot(lid.axis);
+      const Vec3 q0 = d0 - s0 * lid.axis;
+      Vec3 q1 = d1 - s1 * lid.axis;
+      const double least = std::min(d0.norm(), lid_limit);
+      if (d1.norm() < least && q1.norm() > 0) q1 *= std::sqrt(std::max(0.0, least * least - s1 * s1)) / q1.norm();
+      if (!(q0.norm() > 0) || !(q1.norm() > 0)) continue;
+      values.at[r] = {std::atan2(q0.cross(q1).dot(lid.axis), q0.dot(q1)), q1.norm() / q0.norm() - 1, s1 - s0};
+    }
+    values.store(lid, topo, [](int) { return -1.0; });
   }
 }
 
@@ -520,9 +587,21 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     lid.vertices.push_back(v);
     lid.turn.push_back(turn);
     lid.stretch.push_back(c.rho > 0 ? lift / c.rho : 0.0);
+    lid.slide.push_back(0.0);
   }
   smooth_turns(lid, mesh, topo, on_rim, o.smoothing, lid_limit);
   unfold(lid, mesh, topo, on_rim, o.unfold_rounds);
+  // (the place at s where the rims meet, in the span where they close fully)
+  auto meeting_point = [&](double s) -> std::optional<Vec3> {
+    if (s <= closes.first + kGapTrim * (closes.second - closes.first) ||
+        s >= closes.second - kGapTrim * (closes.second - closes.first))
+      return std::nullopt;
+    const auto [tu, ru] = rim_at(upper, s);
+    const auto [tl, rl] = rim_at(lower, s);
+    const double theta = tl + o.meet * (tu - tl), rho = rl + o.meet * (ru - rl);
+    return lid.centre + s * lid.axis + rho * (std::cos(theta) * f.front + std::sin(theta) * f.up);
+  };
+  untangle(lid, mesh, topo, on_rim, o.untangle_rounds, lid_limit, meeting_point);
   return lid;
 }
 
@@ -582,6 +661,7 @@ Eyelid mirrored_lid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     out.vertices.push_back(v);
     out.turn.push_back(lid.turn[it->second]);
     out.stretch.push_back(lid.stretch[it->second]);
+    out.slide.push_back(-lid.slide[it->second]);  // (the mirror reverses the way along the axis)
     image.emplace(it->first, topo.representative[v]);
   }
   for (const auto& [from, to] : {std::pair{&lid.upper_rim, &out.upper_rim}, std::pair{&lid.lower_rim, &out.lower_rim}}) {
@@ -643,7 +723,8 @@ void blink(Points& x, const Eyelid& lid, double amount) {
     const int v = lid.vertices[i];
     const Vec3 d = x.row(v).transpose() - lid.centre;
     const double along = d.dot(lid.axis);
-    x.row(v) = (lid.centre + along * lid.axis + (1 + amount * lid.stretch[i]) * (turn * (d - along * lid.axis)))
+    x.row(v) = (lid.centre + (along + amount * lid.slide[i]) * lid.axis +
+                (1 + amount * lid.stretch[i]) * (turn * (d - along * lid.axis)))
                    .transpose();
   }
 }

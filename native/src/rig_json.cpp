@@ -32,7 +32,7 @@ Json sphincter_json(const SphincterMuscle& m) {
 Json eyelid_json(const Eyelid& e) {
   return {{"centre", vec(e.centre)},       {"axis", vec(e.axis)},         {"radius", e.radius},
           {"centre_from", e.centre_from},  {"eyeball_parts", e.eyeball_parts},
-          {"vertices", e.vertices},        {"turn_radians", e.turn},      {"stretch", e.stretch},
+          {"vertices", e.vertices},        {"turn_radians", e.turn},      {"stretch", e.stretch}, {"slide", e.slide},
           {"upper_rim", e.upper_rim},
           {"lower_rim", e.lower_rim},      {"note", e.note}};
 }
@@ -47,6 +47,8 @@ Eyelid eyelid_from(const Json& j) {
   e.vertices = j.at("vertices").get<std::vector<int>>();
   e.turn = j.at("turn_radians").get<std::vector<double>>();
   e.stretch = j.at("stretch").get<std::vector<double>>();
+  // (rigs written before lids slid along the axis have none)
+  e.slide = j.contains("slide") ? j.at("slide").get<std::vector<double>>() : std::vector<double>(e.vertices.size(), 0.0);
   e.upper_rim = j.at("upper_rim").get<std::vector<int>>();
   e.lower_rim = j.at("lower_rim").get<std::vector<int>>();
   e.note = j.value("note", "");
@@ -158,6 +160,7 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
     for (const Eyelid* e : {&rig.eyelids.left, &rig.eyelids.right}) {
       check_indices(e->vertices, e->turn.size(), n, "eyelids");
       check_indices(e->vertices, e->stretch.size(), n, "eyelids");
+      check_indices(e->vertices, e->slide.size(), n, "eyelids");
       check_indices(e->upper_rim, e->upper_rim.size(), n, "eyelid rim");
       check_indices(e->lower_rim, e->lower_rim.size(), n, "eyelid rim");
     }

@@ -102,6 +102,59 @@ TEST(Eyelids, AFullBlinkClosesTheEyeWithoutEnteringTheEyeball) {
   EXPECT_EQ(none, e.mesh.vertices);
 }
 
+// Triangles near the lid that a full blink turns over.
+int turned_over(const Eye& e, const Eyelid& lid) {
+  Points closed = e.mesh.vertices;
+  blink(closed, lid, 1.0);
+  auto normal = [&](const Points& x, Eigen::Index t) {
+    const Vec3 a = x.row(e.mesh.triangles(t, 0)), b = x.row(e.mesh.triangles(t, 1)), c = x.row(e.mesh.triangles(t, 2));
+    return Vec3((b - a).cross(c - a));
+  };
+  int n = 0;
+  for (Eigen::Index t = 0; t < e.mesh.triangles.rows(); ++t) n += normal(e.mesh.vertices, t).dot(normal(closed, t)) <= 0;
+  return n;
+}
+
+TEST(Eyelids, UntanglingMendsFoldsWhereTheRimsZigzag) {
+  // The lid vertices near the opening pushed about along the axis and
+  // round it, so the rims zigzag and run steeply in places, as scanned and
+  // sculpted lids do.
+  Eye e = eye();
+  for (Eigen::Index v = 0; v < e.eyeball_first; ++v) {
+    const Vec3 p = e.mesh.vertices.row(v);
+    if (p.z() < 0.6 || std::abs(p.x()) > 1.1) continue;
+    const double h = std::sin(12.9898 * v) * 43758.5453;
+    const double a = h - std::floor(h), b = 10 * a - std::floor(10 * a);
+    e.mesh.vertices.row(v) += 0.03 * Vec3(a - 0.5, b - 0.5, 0).transpose();
+  }
+  EyelidOptions stiff_only;
+  stiff_only.untangle_rounds = 0;
+  const int stiffened = turned_over(e, build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f, stiff_only).left);
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  const int untangled = turned_over(e, lid);
+  EXPECT_GT(stiffened, 0);  // 6 as written
+  EXPECT_EQ(untangled, 0);
+  // The rims still meet, and nothing enters the eyeball.
+  Points closed = e.mesh.vertices;
+  blink(closed, lid, 1.0);
+  EXPECT_LT(eyelid_gap(closed, lid), 0.02);
+  for (int v : lid.vertices) EXPECT_GE(closed.row(v).norm(), 1.0) << v;
+}
+
+TEST(Eyelids, ABlinkSlidesAlongTheAxisInProportion) {
+  Eyelid lid;
+  lid.centre = Vec3(0, 0, 0);
+  lid.axis = Vec3(-1, 0, 0);
+  lid.vertices = {0};
+  lid.turn = {0.0};
+  lid.stretch = {0.0};
+  lid.slide = {0.3};
+  Points x(1, 3);
+  x << 0.5, 0.2, 1.0;
+  blink(x, lid, 0.5);
+  EXPECT_TRUE(x.row(0).isApprox(Eigen::RowVector3d(0.35, 0.2, 1.0), 1e-12));
+}
+
 TEST(Eyelids, AnEyeModelledClosedHasNothingToClose) {
   const Eye e = eye(true);
   const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;

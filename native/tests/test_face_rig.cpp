@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "facerig/face_rig.hpp"
@@ -129,6 +130,11 @@ TEST(RigJson, RoundTripPosesTheSame) {
   add_control(p, rig, "blink", 1);
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
   EXPECT_THROW(rig_from_json(rig_to_json(rig), icosphere(1.0, 1)), InputError);
+  // A rig written before the lids slid along the axis reads with no slides.
+  auto old = nlohmann::json::parse(rig_to_json(rig));
+  for (const char* side : {"L", "R"}) old["eyelids"][side].erase("slide");
+  const FaceRig before = rig_from_json(old.dump(), b.mesh);
+  EXPECT_EQ(before.eyelids.left.slide, std::vector<double>(rig.eyelids.left.vertices.size(), 0.0));
   EXPECT_THROW(rig_from_json("{}", b.mesh), InputError);
   EXPECT_THROW(rig_from_json("{", b.mesh), InputError);
 }

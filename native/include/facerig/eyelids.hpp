@@ -46,6 +46,8 @@ struct EyelidOptions {
   // rounds left 54 triangles turned over where 40 left 34, measured before
   // the rims stopped following the socket's lining).
   int unfold_rounds = 40;
+  // Rounds of untangling what still turns over in the closed lid.
+  int untangle_rounds = 40;
 };
 
 struct Eyelid {
@@ -57,6 +59,7 @@ struct Eyelid {
   std::vector<int> vertices;   // the vertices a blink moves
   std::vector<double> turn;    // one each: radians at a full blink (negative: down)
   std::vector<double> stretch; // one each: relative change of the distance from the axis at a full blink
+  std::vector<double> slide;   // one each: how far it moves along the axis at a full blink
   std::vector<int> upper_rim, lower_rim;  // the rims' vertices, in order along the axis
   std::string note;            // when nothing moves: why (no opening: the eye is modelled closed)
 };
@@ -81,9 +84,11 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
                         const ExactMirror* mirror = nullptr);
 
 // Turns each of the lid's vertices by amount * turn about the axis through
-// the centre and scales its distance from the axis by 1 + amount * stretch
-// (amount 1: closed; 0: as modelled). The stretch only matches the two rims'
-// distances (a few per cent) and never takes lid skin into the eyeball.
+// the centre, scales its distance from the axis by 1 + amount * stretch and
+// moves it amount * slide along the axis (amount 1: closed; 0: as
+// modelled). The stretch only matches the two rims' distances (a few per
+// cent) and never takes lid skin into the eyeball; the slide spreads a rim
+// that runs steeply (at the corners) along the line where the rims meet.
 void blink(Points& positions, const Eyelid& lid, double amount);
 
 // How far from closed the eye is at `positions`: the largest distance between
