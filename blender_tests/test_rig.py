@@ -23,21 +23,18 @@ KNOWN_SHORTFALLS = {
     # Two sliver triangles at the fixture's right lower lid margin turn over
     # in a blink.
     ("sample_head.obj", "no_flip"): (4, "triangles folded over blink and blink_R"),
-    # ICT's eye occlusion shells, welded to its lids, fold as the lids close,
-    # and so does the skin itself behind the lid margins at the eye corners:
-    # 8 triangles over blink, blink_L and blink_R together.
-    ("neutral.obj", "no_flip"): (12, "triangles folded over the blink presets"),
     # Each muscle's field is unfolded on its own (unfold_field), but two
     # can still fold a triangle together: on MediaPipe's coarse mask two at
     # the mouth's sides in viseme I (jaw, risorius and zygomatic together).
     ("canonical_face_model.obj", "no_flip"): (2, "triangles folded in viseme_I"),
-    # Random ICT identities fold more in a blink (106, 215, 50 and 167
-    # triangles over all presets), and disgust folds 0-1 where levator
-    # labii and its alaeque nasi part overlap.
-    ("ict_7000_0.obj", "no_flip"): (125, "triangles folded over all presets"),
-    ("ict_7002_0.obj", "no_flip"): (250, "triangles folded over all presets"),
-    ("ict_7003_0.obj", "no_flip"): (60, "triangles folded over all presets"),
-    ("ict_7008_0.obj", "no_flip"): (200, "triangles folded over all presets"),
+    # Random ICT identities still fold in a blink where a rim runs behind
+    # the lid or zigzags (56, 117, 22 and 89 triangles over all presets,
+    # after untangling), and disgust folds 0-1 where levator labii and its
+    # alaeque nasi part overlap. (ICT's neutral head folds none.)
+    ("ict_7000_0.obj", "no_flip"): (70, "triangles folded over all presets"),
+    ("ict_7002_0.obj", "no_flip"): (140, "triangles folded over all presets"),
+    ("ict_7003_0.obj", "no_flip"): (30, "triangles folded over all presets"),
+    ("ict_7008_0.obj", "no_flip"): (110, "triangles folded over all presets"),
 }
 
 
