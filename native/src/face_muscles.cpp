@@ -170,10 +170,14 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // Corrugator: from the bone at the nose's root, medial to and below the
   // inner brow, to the brow's inner end (moving most there, c = 1; its cone
   // covers the brow's inner half): draws the brows together and down. Short:
-  // it moves the brow's inner end about a fifth of its length. Never beside
-  // or beyond the brow's end: a brow found near the midline (ICT 7010's
-  // left, 0.5 cm from it) would be drawn outwards.
-  const Vec3 root(s * std::min(0.02 * face.w(), 0.5 * s * bi.x()), bi.y() - 0.03 * face.w(), bi.z());
+  // it moves the brow's inner end about a fifth of its length. On the
+  // midline, where the skin snap keeps it (muscle_rig): placed beside it,
+  // the nearest skin vertex to a point in front of the nose's hollow root
+  // lay up the brow's slope, lateral of where it was put (ICT 7011's right
+  // inner brow then moved in 0.2 % IOD in anger; now 1.2-4.1 % on every head
+  // checked), and a brow found near the midline (ICT 7010's left, 0.5 cm
+  // from it) would be drawn outwards.
+  const Vec3 root(0.0, bi.y() - 0.03 * face.w(), bi.z());
   add("corrugator", root, bi, {35, 1.0, 1.4, 0.20});
 }
 
