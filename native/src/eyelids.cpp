@@ -436,8 +436,9 @@ bool turned_over(const Mesh& mesh, const Points& x, Eigen::Index t) {
 // triangles takes the mean of what they ask. Again, until none turns over or
 // the rounds run out: each round stiffens one more ring round the crease
 // (the eye's corners, the margins the eye shells are welded to).
-void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds) {
-  const std::vector<Eigen::Index> near = lid_triangles(lid, mesh);
+// near: lid_triangles.
+void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim,
+            const std::vector<Eigen::Index>& near, int rounds) {
   for (int round = 0; round < rounds; ++round) {
     Points x = mesh.vertices;
     blink(x, lid, 1.0);
@@ -482,11 +483,10 @@ void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unor
 // `lid_limit`, nor than it was. Again, until none turns over or the rounds
 // run out. Stiffening alone cannot mend a triangle held by rim vertices
 // that a blink lays onto one line in the wrong order, nor skin squeezed
-// between the rims.
+// between the rims. near: lid_triangles.
 template <class MeetingPoint>
-void untangle(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim, int rounds,
-              double lid_limit, MeetingPoint&& meeting_point) {
-  const std::vector<Eigen::Index> near = lid_triangles(lid, mesh);
+void untangle(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unordered_set<int>& rim,
+              const std::vector<Eigen::Index>& near, int rounds, double lid_limit, MeetingPoint&& meeting_point) {
   std::unordered_set<int> on_lid;
   for (int v : lid.vertices) on_lid.insert(topo.representative[v]);
   for (int round = 0; round < rounds; ++round) {
@@ -590,7 +590,9 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     lid.slide.push_back(0.0);
   }
   smooth_turns(lid, mesh, topo, on_rim, o.smoothing, lid_limit);
-  unfold(lid, mesh, topo, on_rim, o.unfold_rounds);
+  // (one set for both: neither adds lid vertices)
+  const std::vector<Eigen::Index> near = lid_triangles(lid, mesh);
+  unfold(lid, mesh, topo, on_rim, near, o.unfold_rounds);
   // (the place at s where the rims meet, in the span where they close fully)
   auto meeting_point = [&](double s) -> std::optional<Vec3> {
     if (s <= closes.first + kGapTrim * (closes.second - closes.first) ||
@@ -601,7 +603,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     const double theta = tl + o.meet * (tu - tl), rho = rl + o.meet * (ru - rl);
     return lid.centre + s * lid.axis + rho * (std::cos(theta) * f.front + std::sin(theta) * f.up);
   };
-  untangle(lid, mesh, topo, on_rim, o.untangle_rounds, lid_limit, meeting_point);
+  untangle(lid, mesh, topo, on_rim, near, o.untangle_rounds, lid_limit, meeting_point);
   return lid;
 }
 
