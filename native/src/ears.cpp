@@ -45,15 +45,19 @@ std::vector<double> height_above_skull(const SearchContext& ctx, const GrownRegi
   for (int round = 0; round < 4; ++round) {
     const long n = std::count(use.begin(), use.end(), 1);
     if (n < 12) return h;
-    Eigen::MatrixXd A(n, 6);
-    Eigen::VectorXd b(n);
-    for (size_t i = 0, k = 0; i < region.vertices.size(); ++i) {
+    // Normal equations: the terms are scaled to the region (order 1), so
+    // they are well conditioned, and a dense mesh's region (200k vertices
+    // on a million-vertex head) needs no n x 6 matrix.
+    Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> Atb = Eigen::Matrix<double, 6, 1>::Zero();
+    for (size_t i = 0; i < region.vertices.size(); ++i) {
       if (!use[i]) continue;
       const Vec3 l = ctx.local(region.vertices[i]);
-      A.row(k) = terms(l);
-      b[k++] = side * l.x();
+      const Eigen::Matrix<double, 1, 6> a = terms(l);
+      AtA.noalias() += a.transpose() * a;
+      Atb += a.transpose() * (side * l.x());
     }
-    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+    const Eigen::Matrix<double, 6, 1> c = AtA.colPivHouseholderQr().solve(Atb);
     for (size_t i = 0; i < region.vertices.size(); ++i) {
       const Vec3 l = ctx.local(region.vertices[i]);
       h[i] = side * l.x() - terms(l).dot(c);
@@ -180,6 +184,7 @@ void find_ears(const SearchContext& ctx, Landmarks& out) {
     auto outward = [&](int v) { return side * ctx.local(v).x(); };
     const int r = best_near(ctx, rv, root_at, snap, [&](size_t i) { return -outward(rv[i]); });
     std::vector<int> side_skin;
+    side_skin.reserve(static_cast<size_t>(ctx.analysis.topology.vertex_count() / 2));
     for (int v = 0; v < ctx.analysis.topology.vertex_count(); ++v)
       if (ctx.analysis.skin[v] && outward(v) > 0 && ctx.local(v).z() < 0) side_skin.push_back(v);
     const int outer = best_near(ctx, side_skin, hinge_at, snap, [&](size_t i) { return -outward(side_skin[i]); });

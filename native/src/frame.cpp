@@ -285,6 +285,7 @@ HeadFrame pitch_frame(const HeadFrame& frame, double pitch, const Mesh& mesh, co
   f.up = turn * frame.up;
   f.front = turn * frame.front;
   std::vector<int> pts;
+  pts.reserve(static_cast<size_t>(std::count_if(skin.begin(), skin.end(), [](char c) { return c != 0; })));
   for (int v = 0; v < static_cast<int>(skin.size()); ++v)
     if (skin[v]) pts.push_back(v);
   // Turning a rounded tip by up to 30 degrees moves its most forward point

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <utility>
 
 namespace facerig {
 
@@ -68,11 +69,14 @@ std::vector<int> geometric_candidates(const SearchContext& ctx, const GrownRegio
 }
 
 double median_edge(const SearchContext& ctx, const GrownRegion& region) {
-  std::vector<double> edges;
   const auto& topo = ctx.analysis.topology;
+  size_t count = 0;
+  for (int v : region.vertices) count += static_cast<size_t>(topo.ring_offsets[v + 1] - topo.ring_offsets[v]);
+  std::vector<double> edges;
+  edges.reserve(count);
   for (int v : region.vertices)
     topo.for_each_neighbour(v, [&](int j) { edges.push_back((ctx.mesh.vertices.row(v) - ctx.mesh.vertices.row(j)).norm()); });
-  return quantile(edges, 0.5);
+  return quantile(std::move(edges), 0.5);
 }
 
 std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegion& region,

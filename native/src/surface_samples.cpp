@@ -19,29 +19,41 @@ uint64_t spread_bits(uint64_t x) {
   return x;
 }
 
-// The triangles in the order of a Morton curve over their centroids.
-std::vector<Eigen::Index> morton_order(const Mesh& mesh, std::vector<Eigen::Index> tris) {
-  std::vector<Vec3> centroid(tris.size());
+Vec3 centroid(const Mesh& mesh, Eigen::Index t) {
+  return (mesh.vertices.row(mesh.triangles(t, 0)) + mesh.vertices.row(mesh.triangles(t, 1)) +
+          mesh.vertices.row(mesh.triangles(t, 2))).transpose() / 3;
+}
+
+// The triangles in the order of a Morton curve over their centroids, ties in
+// the given order. Each triangle is one 64-bit word, the curve's key above
+// its index in `tris`, so the sort moves 8 bytes a triangle (on a
+// million-vertex head the sort and its memory were a tenth of detection);
+// the key keeps 21 bits an axis when there is room, 14 on a million-vertex
+// head (16384 cells across it), 11 at the most triangles an index holds.
+// It only runs on meshes of over 96k triangles.
+std::vector<int> morton_order(const Mesh& mesh, std::vector<int> tris) {
   Vec3 lo = Vec3::Constant(INFINITY), hi = -lo;
-  for (size_t k = 0; k < tris.size(); ++k) {
-    const Eigen::Index t = tris[k];
-    centroid[k] = (mesh.vertices.row(mesh.triangles(t, 0)) + mesh.vertices.row(mesh.triangles(t, 1)) +
-                   mesh.vertices.row(mesh.triangles(t, 2))).transpose() / 3;
-    lo = lo.cwiseMin(centroid[k]);
-    hi = hi.cwiseMax(centroid[k]);
+  for (int t : tris) {
+    const Vec3 c = centroid(mesh, t);
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
   }
-  const double cells = double(1 << 21) - 1;
+  int index_bits = 1;
+  while ((uint64_t(1) << index_bits) < tris.size()) ++index_bits;
+  const int axis_bits = std::min(21, (64 - index_bits) / 3);
+  const double cells = double(uint64_t(1) << axis_bits) - 1;
   const Vec3 scale = (hi - lo).cwiseMax(Vec3::Constant(1e-300)).cwiseInverse() * cells;
-  std::vector<std::pair<uint64_t, Eigen::Index>> keyed;
-  keyed.reserve(tris.size());
+  std::vector<uint64_t> keyed(tris.size());
   for (size_t k = 0; k < tris.size(); ++k) {
-    const Vec3 q = ((centroid[k] - lo).cwiseProduct(scale)).cwiseMax(0.0).cwiseMin(cells);
-    keyed.emplace_back(spread_bits(uint64_t(q.x())) | spread_bits(uint64_t(q.y())) << 1 |
-                           spread_bits(uint64_t(q.z())) << 2, tris[k]);
+    const Vec3 q = ((centroid(mesh, tris[k]) - lo).cwiseProduct(scale)).cwiseMax(0.0).cwiseMin(cells);
+    const uint64_t key = spread_bits(uint64_t(q.x())) | spread_bits(uint64_t(q.y())) << 1 | spread_bits(uint64_t(q.z())) << 2;
+    keyed[k] = key << index_bits | k;
   }
   std::sort(keyed.begin(), keyed.end());
-  for (size_t k = 0; k < keyed.size(); ++k) tris[k] = keyed[k].second;
-  return tris;
+  const uint64_t mask = (uint64_t(1) << index_bits) - 1;
+  std::vector<int> out(tris.size());
+  for (size_t k = 0; k < keyed.size(); ++k) out[k] = tris[keyed[k] & mask];
+  return out;
 }
 
 }  // namespace
@@ -50,7 +62,8 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const std::vector<char>& mask
                                  const std::vector<signed char>* winding) {
   std::vector<Vec3> out;
   if (count <= 0) return out;
-  std::vector<Eigen::Index> tris;
+  std::vector<int> tris;
+  tris.reserve(static_cast<size_t>(mesh.triangles.rows()));
   std::vector<double> area(static_cast<size_t>(mesh.triangles.rows()), 0.0);
   double total = 0;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
@@ -60,7 +73,7 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const std::vector<char>& mask
     area[t] = 0.5 * (b - a).cross(c - a).norm();
     if (!(area[t] > 0) || !std::isfinite(area[t])) continue;
     total += area[t];
-    tris.push_back(t);
+    tris.push_back(static_cast<int>(t));
   }
   if (!(total > 0)) return out;
   // Systematic sampling: each share added to a running carry, a point per
@@ -77,7 +90,7 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const std::vector<char>& mask
   if (tris.size() > 8 * static_cast<size_t>(count)) tris = morton_order(mesh, std::move(tris));
   out.reserve(static_cast<size_t>(count) + 16);
   double carry = 0;
-  for (Eigen::Index t : tris) {
+  for (int t : tris) {
     carry += area[t] / total * count;
     const int n = static_cast<int>(carry);
     carry -= n;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
 #include <tuple>
@@ -12,24 +13,45 @@ namespace facerig {
 namespace {
 
 // Vertices whose positions round to the same point on a grid of cell
-// `tolerance` become one: sorting the rounded positions puts copies side by
-// side. (Two copies straddling a cell border stay apart; at the default
-// tolerance, 1e-7 of the mesh's size, only exact copies are at stake.)
+// `tolerance` become one. Sorting a 64-bit hash of the rounded positions (with
+// the index, so equals stay in index order) puts copies side by side at half
+// the memory of sorting the positions themselves; equal hashes are then told
+// apart by their positions. (Two copies straddling a cell border stay apart;
+// at the default tolerance, 1e-7 of the mesh's size, only exact copies are at
+// stake.)
 std::vector<int> weld(const Points& V, double tolerance) {
   const int n = static_cast<int>(V.rows());
   std::vector<int> rep(n);
   std::iota(rep.begin(), rep.end(), 0);
   if (tolerance <= 0) return rep;
-  // (rounded position, index): sorted by value, not through the index, so
-  // the sort reads its keys in order.
-  std::vector<std::pair<std::array<long long, 3>, int>> key(n);
+  auto rounded = [&](int i) {
+    return std::array<long long, 3>{std::llround(V(i, 0) / tolerance), std::llround(V(i, 1) / tolerance),
+                                    std::llround(V(i, 2) / tolerance)};
+  };
+  std::vector<std::pair<uint64_t, int>> key(n);
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) key[i].first[k] = std::llround(V(i, k) / tolerance);
-    key[i].second = i;
+    const auto r = rounded(i);
+    uint64_t h = 0;
+    for (long long c : r) h = (h ^ static_cast<uint64_t>(c)) * 0x9e3779b97f4a7c15ull, h ^= h >> 29;
+    key[i] = {h, i};
   }
   std::sort(key.begin(), key.end());
-  for (int i = 1; i < n; ++i)
-    if (key[i].first == key[i - 1].first) rep[key[i].second] = rep[key[i - 1].second];
+  // Within a run of equal hashes, each vertex joins the first (lowest index)
+  // vertex of the run at its position.
+  std::vector<std::pair<std::array<long long, 3>, int>> seen;
+  for (int i = 0; i < n;) {
+    int j = i + 1;
+    while (j < n && key[j].first == key[i].first) ++j;
+    seen.clear();
+    for (int k = i; j - i > 1 && k < j; ++k) {
+      const int v = key[k].second;
+      const auto r = rounded(v);
+      const auto same = std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == r; });
+      if (same == seen.end()) seen.emplace_back(r, v);
+      else rep[v] = same->second;
+    }
+    i = j;
+  }
   return rep;
 }
 
@@ -56,9 +78,8 @@ std::vector<signed char> counted_triangles(const Mesh& mesh, const std::vector<i
   const int n = static_cast<int>(mesh.vertices.rows());
   std::vector<signed char> counted(static_cast<size_t>(T), 1);
   std::vector<int> start(static_cast<size_t>(n) + 1, 0);
-  std::vector<std::array<int, 3>> corners(static_cast<size_t>(T));
   for (Eigen::Index t = 0; t < T; ++t) {
-    const std::array<int, 3>& c = corners[t] = sorted_corners(mesh, rep, t);
+    const std::array<int, 3> c = sorted_corners(mesh, rep, t);
     const Vec3 p0 = mesh.vertices.row(mesh.triangles(t, 0)), p1 = mesh.vertices.row(mesh.triangles(t, 1)),
                p2 = mesh.vertices.row(mesh.triangles(t, 2));
     const double edge = std::sqrt(std::max({(p1 - p0).squaredNorm(), (p2 - p0).squaredNorm(), (p2 - p1).squaredNorm()}));
@@ -74,18 +95,19 @@ std::vector<signed char> counted_triangles(const Mesh& mesh, const std::vector<i
     else ++start[static_cast<size_t>(c[0]) + 1];
   }
   // Duplicates: bucketed by their lowest corner (a counting sort), each
-  // small bucket sorted by the other two; the first of equals is kept.
+  // small bucket sorted by the other two; the first of equals is kept. The
+  // sorted corners are found again rather than kept (12 bytes a triangle).
   for (int v = 0; v < n; ++v) start[v + 1] += start[v];
   std::vector<int> order(static_cast<size_t>(start[n]));
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (Eigen::Index t = 0; t < T; ++t)
-    if (counted[t]) order[fill[corners[t][0]]++] = static_cast<int>(t);
+    if (counted[t]) order[fill[sorted_corners(mesh, rep, t)[0]]++] = static_cast<int>(t);
   std::vector<std::pair<long long, int>> bucket;  // (other two corners, triangle)
   for (int v = 0; v < n; ++v) {
     if (start[v + 1] - start[v] < 2) continue;
     bucket.clear();
     for (int k = start[v]; k < start[v + 1]; ++k) {
-      const auto& c = corners[order[k]];
+      const std::array<int, 3> c = sorted_corners(mesh, rep, order[k]);
       bucket.emplace_back(static_cast<long long>(c[1]) * n + c[2], order[k]);
     }
     std::sort(bucket.begin(), bucket.end());
@@ -191,8 +213,6 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
 
   topo.boundary.assign(n, 0);
   std::vector<int> degree(n + 1, 0);
-  std::vector<std::pair<int, int>> unique_edges;
-  unique_edges.reserve(upper.size() / 2 + 1);
   // A manifold edge whose two triangles run along it the same way joins
   // triangles wound oppositely (flipped faces, or a fold: see below).
   bool flipped_faces = false;
@@ -206,7 +226,6 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
       const int b = i->first;
       if (j - i != 2) topo.boundary[a] = topo.boundary[b] = 1;
       else flipped_faces = flipped_faces || same_way(i);
-      unique_edges.emplace_back(a, b);
       ++degree[a];
       ++degree[b];
       i = j;
@@ -280,16 +299,26 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
         topo.winding[t] = (flipped != 0) != (majority[root] < 0) ? -1 : 1;
       }
   }
-  upper = {};
-
+  // One-rings (sorted) and connected parts, from the sorted buckets: each
+  // edge a < b once, from its lower end.
   topo.ring_offsets.assign(n + 1, 0);
   for (int v = 0; v < n; ++v) topo.ring_offsets[v + 1] = topo.ring_offsets[v] + degree[v];
+  degree = {};
   topo.ring.resize(topo.ring_offsets[n]);
   fill.assign(topo.ring_offsets.begin(), topo.ring_offsets.end() - 1);
-  for (const auto& [a, b] : unique_edges) {
-    topo.ring[fill[a]++] = b;
-    topo.ring[fill[b]++] = a;
-  }
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int a = 0; a < n; ++a)
+    for (int k = bucket_start[a]; k < bucket_start[a + 1]; ++k) {
+      const int b = upper[k].first;
+      if (k > bucket_start[a] && upper[k - 1].first == b) continue;
+      topo.ring[fill[a]++] = b;
+      topo.ring[fill[b]++] = a;
+      // Under the lower root: trees stay shallow when a runs upwards.
+      const int ra = find_root(parent, a), rb = find_root(parent, b);
+      parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+  upper = {};
 
   topo.face_offsets.assign(n + 1, 0);
   for (int v = 0; v < n; ++v) topo.face_offsets[v + 1] = topo.face_offsets[v] + face_count[v];
@@ -301,9 +330,6 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
     for (int c = 0; c < 3; ++c) topo.faces[fill[f[c]]++] = static_cast<int>(t);
   }
 
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  for (const auto& [a, b] : unique_edges) parent[find_root(parent, a)] = find_root(parent, b);
   std::vector<int> label(n, -1);
   topo.part.assign(n, 0);
   for (int v = 0; v < n; ++v) {
@@ -332,9 +358,13 @@ std::vector<double> part_areas(const Mesh& mesh, const Topology& topo) {
 }
 
 std::vector<int> representatives(const Topology& topo, const std::vector<char>& mask) {
+  auto kept = [&](int v) { return mask[v] && topo.representative[v] == v; };
+  int count = 0;
+  for (int v = 0; v < topo.vertex_count(); ++v) count += kept(v);
   std::vector<int> out;
+  out.reserve(static_cast<size_t>(count));
   for (int v = 0; v < topo.vertex_count(); ++v)
-    if (mask[v] && topo.representative[v] == v) out.push_back(v);
+    if (kept(v)) out.push_back(v);
   return out;
 }
 

@@ -108,5 +108,47 @@ TEST(Cluster, EqualSizesOrderedByFirstVertex) {
   EXPECT_EQ(clusters[1].members, (std::vector<int>{1, 3}));
 }
 
+// Groups by brute force: a flood over every pair within the distance.
+std::vector<int> brute_groups(const std::vector<Vec3>& p, double d) {
+  std::vector<int> group(p.size(), -1);
+  int count = 0;
+  for (size_t s = 0; s < p.size(); ++s) {
+    if (group[s] >= 0) continue;
+    std::vector<size_t> stack{s};
+    group[s] = count;
+    while (!stack.empty()) {
+      const size_t i = stack.back();
+      stack.pop_back();
+      for (size_t j = 0; j < p.size(); ++j)
+        if (group[j] < 0 && (p[i] - p[j]).squaredNorm() <= d * d) {
+          group[j] = count;
+          stack.push_back(j);
+        }
+    }
+    ++count;
+  }
+  return group;
+}
+
+TEST(Cluster, LinkWithinMatchesBruteForceAtEveryDensity) {
+  // Clumps (dense: many points a cell) and scattered points (a cell each),
+  // with distances from far below to above the spacing, so chains, cells
+  // joined through their corners and cells left apart all occur.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Vec3> p;
+  for (int c = 0; c < 6; ++c) {
+    const Vec3 centre(u(rng), u(rng), u(rng));
+    for (int k = 0; k < 120; ++k) p.push_back(centre + 0.05 * Vec3(u(rng), u(rng), u(rng)));
+  }
+  for (int k = 0; k < 300; ++k) p.push_back(Vec3(u(rng), u(rng), u(rng)));
+  for (double d : {0.005, 0.02, 0.05, 0.1, 0.2, 0.4, 3.0}) {
+    const std::vector<int> got = link_within(p, d), want = brute_groups(p, d);
+    EXPECT_EQ(got, want) << "distance " << d;
+  }
+  EXPECT_TRUE(link_within({}, 0.1).empty());
+  EXPECT_EQ(link_within({Vec3(1, 2, 3)}, 0.1), std::vector<int>{0});
+}
+
 }  // namespace
 }  // namespace facerig
