@@ -1,7 +1,8 @@
 // Benchmarks of the detector: each stage on the Lee Perry-Smith scan (8.8k
 // vertices; the texture stage with its 1024 x 1024 photo texture), the whole
 // detector on the scan (without and with colour) and on the ICT head (26.7k), and
-// a scaling series of the scan subdivided 1-to-4 up to ~2.2M vertices.
+// a scaling series of the scan subdivided 1-to-4 up to ~2.2M vertices, and the
+// scan subdivided to 1.27M vertices (the million-vertex head).
 // Meshes come from ../shared/data beside the source tree; without it every
 // benchmark is skipped with an error.
 //
@@ -53,6 +54,54 @@ Mesh subdivide(const Mesh& in) {
     out.triangles.row(4 * t + 1) << b, bc, ab;
     out.triangles.row(4 * t + 2) << c, ca, bc;
     out.triangles.row(4 * t + 3) << ab, bc, ca;
+  }
+  out.vertices.resize(V + Eigen::Index(added.size()), 3);
+  out.vertices.topRows(V) = in.vertices;
+  for (size_t i = 0; i < added.size(); ++i) out.vertices.row(V + Eigen::Index(i)) = added[i].transpose();
+  return out;
+}
+
+// Each triangle into 9 (edges in thirds, one point inside), so that with two
+// 1-to-4 steps after it the scan has 1.27M vertices: the nearest to a million
+// that its subdivisions reach from above.
+Mesh subdivide_in_thirds(const Mesh& in) {
+  const Eigen::Index V = in.vertices.rows(), T = in.triangles.rows();
+  std::unordered_map<uint64_t, int> first_third;  // edge (lo, hi) -> its point 1/3 from lo; 2/3 is the next index
+  std::vector<Vec3> added;
+  auto point = [&](const Vec3& p) {
+    added.push_back(p);
+    return static_cast<int>(V + Eigen::Index(added.size()) - 1);
+  };
+  // The point k/3 (k = 1, 2) of the way from a to b.
+  auto third = [&](int a, int b, int k) {
+    const int lo = std::min(a, b), hi = std::max(a, b);
+    const uint64_t key = (uint64_t(lo) << 32) | uint32_t(hi);
+    auto it = first_third.find(key);
+    if (it == first_third.end()) {
+      const Vec3 pl = in.vertices.row(lo), ph = in.vertices.row(hi);
+      const int i = point((2 * pl + ph) / 3);
+      point((pl + 2 * ph) / 3);
+      it = first_third.emplace(key, i).first;
+    }
+    return it->second + ((a == lo) == (k == 1) ? 0 : 1);
+  };
+  Mesh out;
+  out.triangles.resize(9 * T, 3);
+  for (Eigen::Index t = 0; t < T; ++t) {
+    const int a = in.triangles(t, 0), b = in.triangles(t, 1), c = in.triangles(t, 2);
+    // P[i][j] = a + i/3 (b - a) + j/3 (c - a), i + j <= 3.
+    int P[4][4];
+    P[0][0] = a, P[3][0] = b, P[0][3] = c;
+    P[1][0] = third(a, b, 1), P[2][0] = third(a, b, 2);
+    P[0][1] = third(a, c, 1), P[0][2] = third(a, c, 2);
+    P[2][1] = third(b, c, 1), P[1][2] = third(b, c, 2);
+    P[1][1] = point((in.vertices.row(a) + in.vertices.row(b) + in.vertices.row(c)).transpose() / 3);
+    Eigen::Index k = 9 * t;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; i + j < 3; ++j) {
+        out.triangles.row(k++) << P[i][j], P[i + 1][j], P[i][j + 1];
+        if (i + j < 2) out.triangles.row(k++) << P[i + 1][j], P[i + 1][j + 1], P[i][j + 1];
+      }
   }
   out.vertices.resize(V + Eigen::Index(added.size()), 3);
   out.vertices.topRows(V) = in.vertices;
@@ -195,17 +244,16 @@ BENCHMARK(BM_Ict_DetectLandmarks)->Unit(benchmark::kMillisecond);
 
 // ---- scaling: the scan subdivided 0..4 times (8.8k .. ~2.2M vertices) ---------
 
-void BM_Scaling_DetectLandmarks(benchmark::State& state) {
-  const Mesh* m = scan_level(static_cast<int>(state.range(0)));
-  if (!require(state, m, kScan)) return;
+// Detection on a large mesh, with where the time goes and the peak memory.
+void detect_large(benchmark::State& state, const Mesh& m) {
   std::map<std::string, double> stage_ms;  // per-stage time, summed over iterations
   for (auto _ : state) {
-    const Detection d = detect_landmarks(*m);
+    const Detection d = detect_landmarks(m);
     for (const auto& [stage, ms] : d.timings_ms) stage_ms[stage] += ms;
     benchmark::DoNotOptimize(d.landmarks);
   }
-  state.SetComplexityN(static_cast<int64_t>(m->vertices.rows()));
-  set_size_counters(state, *m);
+  state.SetComplexityN(static_cast<int64_t>(m.vertices.rows()));
+  set_size_counters(state, m);
   // Where the time goes at this size (milliseconds per detection).
   for (const auto& [stage, ms] : stage_ms) {
     if (stage == "total") continue;
@@ -221,10 +269,28 @@ void BM_Scaling_DetectLandmarks(benchmark::State& state) {
   getrusage(RUSAGE_SELF, &usage);
   state.counters["peak_rss_MiB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
+
+void BM_Scaling_DetectLandmarks(benchmark::State& state) {
+  const Mesh* m = scan_level(static_cast<int>(state.range(0)));
+  if (!require(state, m, kScan)) return;
+  detect_large(state, *m);
+}
 BENCHMARK(BM_Scaling_DetectLandmarks)
     ->DenseRange(0, 4)
     ->Unit(benchmark::kMillisecond)
     ->Complexity();
+
+// The million-vertex head: the scan in thirds, then twice 1-to-4
+// (1.27M vertices, 2.5M triangles). Run alone
+// (--benchmark_filter=BM_Scan1M), its peak memory is this mesh's detection
+// and the mesh itself.
+void BM_Scan1M_DetectLandmarks(benchmark::State& state) {
+  static std::unique_ptr<Mesh> mesh;
+  if (!mesh && load(kScan)) mesh = std::make_unique<Mesh>(subdivide(subdivide(subdivide_in_thirds(*load(kScan)))));
+  if (!require(state, mesh.get(), kScan)) return;
+  detect_large(state, *mesh);
+}
+BENCHMARK(BM_Scan1M_DetectLandmarks)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include "facerig/geometry.hpp"
 
+#include "facerig/huge_pages.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -21,10 +23,10 @@ double corner_angle(const Vec3& u, const Vec3& v) { return std::atan2(u.cross(v)
 SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
   const Eigen::Index n = mesh.vertices.rows();
   SurfaceFields out;
-  out.normals = Points::Zero(n, 3);
-  out.area = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd angle_sum = Eigen::VectorXd::Zero(n);
-  Points laplace = Points::Zero(n, 3);  // sum of cot weights * (x_i - x_j)
+  out.normals = zeros_on_huge_pages<Points>(n, 3);
+  out.area = zeros_on_huge_pages<Eigen::VectorXd>(n, 1);
+  Eigen::VectorXd angle_sum = zeros_on_huge_pages<Eigen::VectorXd>(n, 1);
+  Points laplace = zeros_on_huge_pages<Points>(n, 3);  // sum of cot weights * (x_i - x_j)
 
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
     // Degenerate and doubled triangles are left out; flipped ones count with
@@ -63,10 +65,10 @@ SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
     }
   }
 
-  out.angle_deficit = Eigen::VectorXd::Zero(n);
-  out.gaussian = Eigen::VectorXd::Zero(n);
-  out.mean = Eigen::VectorXd::Zero(n);
-  out.normal_rate = Eigen::VectorXd::Zero(n);
+  out.angle_deficit = zeros_on_huge_pages<Eigen::VectorXd>(n, 1);
+  out.gaussian = zeros_on_huge_pages<Eigen::VectorXd>(n, 1);
+  out.mean = zeros_on_huge_pages<Eigen::VectorXd>(n, 1);
+  out.normal_rate = zeros_on_huge_pages<Eigen::VectorXd>(n, 1);
   for (Eigen::Index v = 0; v < n; ++v) {
     if (topo.representative[v] != v || topo.face_offsets[v] == topo.face_offsets[v + 1]) continue;
     const double len = out.normals.row(v).norm();

@@ -1,5 +1,7 @@
 #include "facerig/surface_samples.hpp"
 
+#include "facerig/huge_pages.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -43,7 +45,8 @@ std::vector<int> morton_order(const Mesh& mesh, std::vector<int> tris) {
   const int axis_bits = std::min(21, (64 - index_bits) / 3);
   const double cells = double(uint64_t(1) << axis_bits) - 1;
   const Vec3 scale = (hi - lo).cwiseMax(Vec3::Constant(1e-300)).cwiseInverse() * cells;
-  std::vector<uint64_t> keyed(tris.size());
+  std::vector<uint64_t> keyed;
+  assign_on_huge_pages(keyed, tris.size(), uint64_t(0));
   for (size_t k = 0; k < tris.size(); ++k) {
     const Vec3 q = ((centroid(mesh, tris[k]) - lo).cwiseProduct(scale)).cwiseMax(0.0).cwiseMin(cells);
     const uint64_t key = spread_bits(uint64_t(q.x())) | spread_bits(uint64_t(q.y())) << 1 | spread_bits(uint64_t(q.z())) << 2;
@@ -64,7 +67,9 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const std::vector<char>& mask
   if (count <= 0) return out;
   std::vector<int> tris;
   tris.reserve(static_cast<size_t>(mesh.triangles.rows()));
-  std::vector<double> area(static_cast<size_t>(mesh.triangles.rows()), 0.0);
+  advise_huge_pages(tris.data(), tris.capacity() * sizeof(int));
+  std::vector<double> area;
+  assign_on_huge_pages(area, static_cast<size_t>(mesh.triangles.rows()), 0.0);
   double total = 0;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
     if (!mask[mesh.triangles(t, 0)] || (winding && !(*winding)[t])) continue;

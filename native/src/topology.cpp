@@ -1,5 +1,7 @@
 #include "facerig/topology.hpp"
 
+#include "facerig/huge_pages.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -28,7 +30,8 @@ std::vector<int> weld(const Points& V, double tolerance) {
     return std::array<long long, 3>{std::llround(V(i, 0) / tolerance), std::llround(V(i, 1) / tolerance),
                                     std::llround(V(i, 2) / tolerance)};
   };
-  std::vector<std::pair<uint64_t, int>> key(n);
+  std::vector<std::pair<uint64_t, int>> key;
+  assign_on_huge_pages(key, static_cast<size_t>(n), {});
   for (int i = 0; i < n; ++i) {
     const auto r = rounded(i);
     uint64_t h = 0;
@@ -98,7 +101,8 @@ std::vector<signed char> counted_triangles(const Mesh& mesh, const std::vector<i
   // small bucket sorted by the other two; the first of equals is kept. The
   // sorted corners are found again rather than kept (12 bytes a triangle).
   for (int v = 0; v < n; ++v) start[v + 1] += start[v];
-  std::vector<int> order(static_cast<size_t>(start[n]));
+  std::vector<int> order;
+  assign_on_huge_pages(order, static_cast<size_t>(start[n]), 0);
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (Eigen::Index t = 0; t < T; ++t)
     if (counted[t]) order[fill[sorted_corners(mesh, rep, t)[0]]++] = static_cast<int>(t);
@@ -207,7 +211,8 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
     ++face_count[corner];
   });
   for (int v = 0; v < n; ++v) bucket_start[v + 1] += bucket_start[v];
-  std::vector<std::pair<int, int>> upper(static_cast<size_t>(bucket_start[n]));  // (b, 2 t + runs a -> b)
+  std::vector<std::pair<int, int>> upper;  // (b, 2 t + runs a -> b)
+  assign_on_huge_pages(upper, static_cast<size_t>(bucket_start[n]), {});
   std::vector<int> fill(bucket_start.begin(), bucket_start.end() - 1);
   for_each_edge([&](int a, int b, int, int side) { upper[fill[a]++] = {b, side}; });
 
@@ -304,7 +309,7 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
   topo.ring_offsets.assign(n + 1, 0);
   for (int v = 0; v < n; ++v) topo.ring_offsets[v + 1] = topo.ring_offsets[v] + degree[v];
   degree = {};
-  topo.ring.resize(topo.ring_offsets[n]);
+  assign_on_huge_pages(topo.ring, static_cast<size_t>(topo.ring_offsets[n]), 0);
   fill.assign(topo.ring_offsets.begin(), topo.ring_offsets.end() - 1);
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -322,7 +327,7 @@ Topology build_topology(const Mesh& mesh, double weld_tolerance) {
 
   topo.face_offsets.assign(n + 1, 0);
   for (int v = 0; v < n; ++v) topo.face_offsets[v + 1] = topo.face_offsets[v] + face_count[v];
-  topo.faces.resize(topo.face_offsets[n]);
+  assign_on_huge_pages(topo.faces, static_cast<size_t>(topo.face_offsets[n]), 0);
   fill.assign(topo.face_offsets.begin(), topo.face_offsets.end() - 1);
   for (Eigen::Index t = 0; t < T; ++t) {
     if (!topo.winding[t]) continue;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "facerig/huge_pages.hpp"
+
 namespace facerig {
 
 // The most cells along either side of the buffer (4 MB of depths at most).
@@ -15,6 +17,7 @@ std::vector<char> visible_along(const Mesh& mesh, const Vec3& view, const Vec3& 
   const Vec3 a = up.cross(d).normalized(), b = d.cross(a);
   const Eigen::Index n = mesh.vertices.rows();
   Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> screen(n, 3);  // (column, row, depth), in world units
+  advise_huge_pages(screen.data(), sizeof(double) * static_cast<size_t>(screen.size()));
   for (Eigen::Index i = 0; i < n; ++i) {
     const Vec3 p = mesh.vertices.row(i).transpose();
     screen.row(i) << p.dot(a), p.dot(b), p.dot(d);
