@@ -32,35 +32,35 @@ int ear_seed(const SearchContext& ctx, int side) {
 // lying close to the previous fit, so the skull right under the ear shapes
 // the fit and the ear and the deep concha do not.
 std::vector<double> height_above_skull(const SearchContext& ctx, const GrownRegion& region, int side, double radius) {
-  const Vec3 seed = ctx.local(region.vertices.front());
+  const size_t n = region.vertices.size();
+  std::vector<Vec3> local(n);  // read 9 times each: framed once
+  for (size_t i = 0; i < n; ++i) local[i] = ctx.local(region.vertices[i]);
+  const Vec3 seed = local.front();
   auto terms = [&](const Vec3& l) {
     const double y = (l.y() - seed.y()) / radius, z = (l.z() - seed.z()) / radius;
     return Eigen::Matrix<double, 1, 6>(1.0, y, z, y * y, z * z, y * z);
   };
-  std::vector<double> h(region.vertices.size(), 0.0);
-  std::vector<char> use(region.vertices.size());
-  for (size_t i = 0; i < region.vertices.size(); ++i)
-    use[i] = (ctx.local(region.vertices[i]) - seed).norm() > 0.75 * radius;
+  std::vector<double> h(n, 0.0);
+  std::vector<char> use(n);
+  for (size_t i = 0; i < n; ++i) use[i] = (local[i] - seed).norm() > 0.75 * radius;
   const double close = 0.01 * ctx.unit();
   for (int round = 0; round < 4; ++round) {
-    const long n = std::count(use.begin(), use.end(), 1);
-    if (n < 12) return h;
+    const long count = std::count(use.begin(), use.end(), 1);
+    if (count < 12) return h;
     // Normal equations: the terms are scaled to the region (order 1), so
     // they are well conditioned, and a dense mesh's region (200k vertices
     // on a million-vertex head) needs no n x 6 matrix.
     Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> Atb = Eigen::Matrix<double, 6, 1>::Zero();
-    for (size_t i = 0; i < region.vertices.size(); ++i) {
+    for (size_t i = 0; i < n; ++i) {
       if (!use[i]) continue;
-      const Vec3 l = ctx.local(region.vertices[i]);
-      const Eigen::Matrix<double, 1, 6> a = terms(l);
+      const Eigen::Matrix<double, 1, 6> a = terms(local[i]);
       AtA.noalias() += a.transpose() * a;
-      Atb += a.transpose() * (side * l.x());
+      Atb += a.transpose() * (side * local[i].x());
     }
     const Eigen::Matrix<double, 6, 1> c = AtA.colPivHouseholderQr().solve(Atb);
-    for (size_t i = 0; i < region.vertices.size(); ++i) {
-      const Vec3 l = ctx.local(region.vertices[i]);
-      h[i] = side * l.x() - terms(l).dot(c);
+    for (size_t i = 0; i < n; ++i) {
+      h[i] = side * local[i].x() - terms(local[i]).dot(c);
       use[i] = std::abs(h[i]) < close;
     }
   }

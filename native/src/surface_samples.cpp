@@ -1,6 +1,7 @@
 #include "facerig/surface_samples.hpp"
 
 #include "facerig/huge_pages.hpp"
+#include "facerig/radix_sort.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -52,7 +53,7 @@ std::vector<int> morton_order(const Mesh& mesh, std::vector<int> tris) {
     const uint64_t key = spread_bits(uint64_t(q.x())) | spread_bits(uint64_t(q.y())) << 1 | spread_bits(uint64_t(q.z())) << 2;
     keyed[k] = key << index_bits | k;
   }
-  std::sort(keyed.begin(), keyed.end());
+  radix_sort(keyed, [](uint64_t k) { return k; });
   const uint64_t mask = (uint64_t(1) << index_bits) - 1;
   std::vector<int> out(tris.size());
   for (size_t k = 0; k < keyed.size(); ++k) out[k] = tris[keyed[k] & mask];

@@ -1,6 +1,7 @@
 #include "facerig/topology.hpp"
 
 #include "facerig/huge_pages.hpp"
+#include "facerig/radix_sort.hpp"
 
 #include <algorithm>
 #include <array>
@@ -38,7 +39,7 @@ std::vector<int> weld(const Points& V, double tolerance) {
     for (long long c : r) h = (h ^ static_cast<uint64_t>(c)) * 0x9e3779b97f4a7c15ull, h ^= h >> 29;
     key[i] = {h, i};
   }
-  std::sort(key.begin(), key.end());
+  radix_sort(key, [](const auto& k) { return k.first; });  // stable: equal hashes stay in index order
   // Within a run of equal hashes, each vertex joins the first (lowest index)
   // vertex of the run at its position.
   std::vector<std::pair<std::array<long long, 3>, int>> seen;
