@@ -104,13 +104,23 @@ SurfaceAnalysis analyse_surface(const Mesh& mesh, const FrameOptions& options, T
   return a;
 }
 
-Landmarks find_geometric_landmarks(const Mesh& mesh, const SurfaceAnalysis& analysis, const GeometricOptions& options,
-                                   std::vector<SearchTrace>* traces) {
-  const SearchContext ctx{mesh, analysis, options, traces};
+namespace {
+
+// The landmarks on the front of the face: all that levelling the frame needs.
+Landmarks find_front_landmarks(const SearchContext& ctx) {
   Landmarks out;
   find_nose(ctx, out);
   find_eye_corners(ctx, out);
   find_mouth_corners(ctx, out);
+  return out;
+}
+
+}  // namespace
+
+Landmarks find_geometric_landmarks(const Mesh& mesh, const SurfaceAnalysis& analysis, const GeometricOptions& options,
+                                   std::vector<SearchTrace>* traces) {
+  const SearchContext ctx{mesh, analysis, options, traces};
+  Landmarks out = find_front_landmarks(ctx);
   find_ears(ctx, out);
   return out;
 }
@@ -121,7 +131,9 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options, const
   validate(mesh);
   d.analysis = analyse_surface(mesh, options.frame, &d.timings_ms);
   Stopwatch clock;
-  d.landmarks = find_geometric_landmarks(mesh, d.analysis, options.geometric, &d.traces);
+  // The first pass looks for the front of the face only; the ears (a tenth
+  // of the search) are found in the frame that is kept.
+  d.landmarks = find_front_landmarks({mesh, d.analysis, options.geometric, &d.traces});
   d.timings_ms.emplace_back("search", clock.lap());
   // A hinted axis is the caller's: levelling would turn it.
   const bool hinted = options.frame.up_hint || options.frame.front_hint;
@@ -135,6 +147,9 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options, const
     d.traces.clear();
     d.landmarks = find_geometric_landmarks(mesh, d.analysis, options.geometric, &d.traces);
     d.timings_ms.emplace_back("levelled search", clock.lap());
+  } else {
+    find_ears({mesh, d.analysis, options.geometric, &d.traces}, d.landmarks);
+    d.timings_ms.emplace_back("ears", clock.lap());
   }
   refuse_non_face(d.landmarks, d.analysis.frame);
   clock.lap();

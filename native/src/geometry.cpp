@@ -1,24 +1,13 @@
 #include "facerig/geometry.hpp"
 
-#include "facerig/huge_pages.hpp"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
+#include "facerig/huge_pages.hpp"
+
 namespace facerig {
-namespace {
-
-// cot of the angle between u and v, safe for degenerate corners.
-double cotangent(const Vec3& u, const Vec3& v) {
-  const double s = u.cross(v).norm();
-  return s > 1e-300 ? u.dot(v) / s : 0.0;
-}
-
-double corner_angle(const Vec3& u, const Vec3& v) { return std::atan2(u.cross(v).norm(), u.dot(v)); }
-
-}  // namespace
 
 SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
   const Eigen::Index n = mesh.vertices.rows();
@@ -38,12 +27,16 @@ SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
     const double area = 0.5 * cross.norm();
     if (area <= 0) continue;
     double angle[3], cot[3];
+    // |u x v| is twice the area at every corner: one cross product, not
+    // three (the sines were a fifth of this function on large meshes).
+    const double twice_area = 2 * area;
     for (int c = 0; c < 3; ++c) {
       const Vec3 u = p[(c + 1) % 3] - p[c], v = p[(c + 2) % 3] - p[c];
+      const double cosine = u.dot(v);  // times |u| |v|, as the sine
       // The angles of a triangle sum to pi: one atan2 in three saved (they
       // were 5 % of the detector's time on the scan).
-      angle[c] = c < 2 ? corner_angle(u, v) : std::max(0.0, M_PI - angle[0] - angle[1]);
-      cot[c] = cotangent(u, v);
+      angle[c] = c < 2 ? std::atan2(twice_area, cosine) : std::max(0.0, M_PI - angle[0] - angle[1]);
+      cot[c] = twice_area > 1e-300 ? cosine / twice_area : 0.0;
     }
     const bool obtuse = angle[0] > M_PI / 2 || angle[1] > M_PI / 2 || angle[2] > M_PI / 2;
     for (int c = 0; c < 3; ++c) {

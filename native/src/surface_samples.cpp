@@ -100,6 +100,7 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, const std::vector<char>& mask
     carry += area[t] / total * count;
     const int n = static_cast<int>(carry);
     carry -= n;
+    if (n == 0) continue;  // most triangles of a dense mesh: their corners are not read
     // A face wound against its neighbours (Topology::winding) is laid out
     // as if wound with them, so a flipped face gives the points it gives unflipped.
     const bool flipped = winding && (*winding)[t] < 0;
