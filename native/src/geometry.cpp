@@ -75,14 +75,17 @@ SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
       out.mean[v] = topo.boundary[v] ? 0.0 : 0.5 * hn.dot(out.normals.row(v).transpose());
     }
   }
+  // Each edge once, for both its ends (the rate is symmetric).
   for (Eigen::Index v = 0; v < n; ++v) {
     if (topo.representative[v] != v) continue;
-    double rate = 0;
     topo.for_each_neighbour(static_cast<int>(v), [&](int j) {
+      if (j < v) return;
       const double d = (mesh.vertices.row(v) - mesh.vertices.row(j)).norm();
-      if (d > 0) rate = std::max(rate, (out.normals.row(v) - out.normals.row(j)).norm() / d);
+      if (!(d > 0)) return;
+      const double rate = (out.normals.row(v) - out.normals.row(j)).norm() / d;
+      out.normal_rate[v] = std::max(out.normal_rate[v], rate);
+      out.normal_rate[j] = std::max(out.normal_rate[j], rate);
     });
-    out.normal_rate[v] = rate;
   }
   for (Eigen::Index v = 0; v < n; ++v) {
     const int r = topo.representative[v];

@@ -66,9 +66,10 @@ int find_root(std::vector<int>& parent, int a) {
 
 // The triangle's welded corners, sorted.
 std::array<int, 3> sorted_corners(const Mesh& mesh, const std::vector<int>& rep, Eigen::Index t) {
-  std::array<int, 3> c{rep[mesh.triangles(t, 0)], rep[mesh.triangles(t, 1)], rep[mesh.triangles(t, 2)]};
-  std::sort(c.begin(), c.end());
-  return c;
+  const int a = rep[mesh.triangles(t, 0)], b = rep[mesh.triangles(t, 1)], c = rep[mesh.triangles(t, 2)];
+  // Three compare-exchanges: std::sort on three was a tenth of this file's time.
+  const int lo = std::min(a, b), hi = std::max(a, b);
+  return {std::min(lo, c), std::max(lo, std::min(hi, c)), std::max(hi, c)};
 }
 
 // 1 for the triangles that count, 0 for those left out (Topology::winding):
