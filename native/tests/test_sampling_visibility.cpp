@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "facerig/surface_samples.hpp"
 #include "facerig/topology.hpp"
@@ -47,19 +48,22 @@ TEST(SurfaceSamples, FlippedFacesGiveThePointsTheyGiveUnflipped) {
 }
 
 TEST(SurfaceSamples, FineMeshesDoNotDependOnTheTrianglesOrder) {
-  // 5120 triangles for 500 points (over 8 triangles a point): the walk
-  // follows a Morton curve, so the triangles listed backwards give the
-  // same points, spread as evenly (each octant about an eighth).
-  const Mesh m = icosphere(2.0, 4);
-  const std::vector<char> all(m.vertices.rows(), 1);
-  Mesh r = m;
-  for (Eigen::Index k = 0; k < m.triangles.rows(); ++k) r.triangles.row(k) = m.triangles.row(m.triangles.rows() - 1 - k);
-  const std::vector<Vec3> s = sample_surface(m, all, 500);
-  EXPECT_EQ(sample_surface(r, all, 500), s);
-  EXPECT_NEAR(static_cast<double>(s.size()), 500.0, 1.0);
-  int octant = 0;
-  for (const Vec3& p : s) octant += p.x() > 0 && p.y() > 0 && p.z() > 0;
-  EXPECT_NEAR(octant / double(s.size()), 0.125, 0.03);
+  // Over 8 triangles a point: the walk follows a Morton curve, so the
+  // triangles listed backwards give the same points, spread as evenly (each
+  // octant about an eighth). 5120 triangles for 500 points, and 328k for
+  // 12000 (the curve's keys then go through the radix sort).
+  for (const auto& [levels, count] : {std::pair{4, 500}, std::pair{7, 12000}}) {
+    const Mesh m = icosphere(2.0, levels);
+    const std::vector<char> all(m.vertices.rows(), 1);
+    Mesh r = m;
+    for (Eigen::Index k = 0; k < m.triangles.rows(); ++k) r.triangles.row(k) = m.triangles.row(m.triangles.rows() - 1 - k);
+    const std::vector<Vec3> s = sample_surface(m, all, count);
+    EXPECT_EQ(sample_surface(r, all, count), s) << m.triangles.rows() << " triangles";
+    EXPECT_NEAR(static_cast<double>(s.size()), count, 1.0);
+    int octant = 0;
+    for (const Vec3& p : s) octant += p.x() > 0 && p.y() > 0 && p.z() > 0;
+    EXPECT_NEAR(octant / double(s.size()), 0.125, 0.03);
+  }
 }
 
 TEST(SurfaceSamples, MaskSelectsTriangles) {
