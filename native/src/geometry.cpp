@@ -27,8 +27,8 @@ SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
     const double area = 0.5 * cross.norm();
     if (area <= 0) continue;
     double angle[3], cot[3];
-    // |u x v| is twice the area at every corner: one cross product, not
-    // three (the sines were a fifth of this function on large meshes).
+    // |u x v| is twice the area at every corner: one cross product and
+    // square root a triangle, not three.
     const double twice_area = 2 * area;
     for (int c = 0; c < 3; ++c) {
       const Vec3 u = p[(c + 1) % 3] - p[c], v = p[(c + 2) % 3] - p[c];

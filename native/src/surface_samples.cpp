@@ -1,12 +1,12 @@
 #include "facerig/surface_samples.hpp"
 
-#include "facerig/huge_pages.hpp"
-#include "facerig/radix_sort.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <utility>
+
+#include "facerig/huge_pages.hpp"
+#include "facerig/radix_sort.hpp"
 
 namespace facerig {
 namespace {

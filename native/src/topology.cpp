@@ -1,8 +1,5 @@
 #include "facerig/topology.hpp"
 
-#include "facerig/huge_pages.hpp"
-#include "facerig/radix_sort.hpp"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -11,6 +8,9 @@
 #include <numeric>
 #include <tuple>
 #include <utility>
+
+#include "facerig/huge_pages.hpp"
+#include "facerig/radix_sort.hpp"
 
 namespace facerig {
 namespace {
