@@ -30,6 +30,18 @@ namespace {
 
 using namespace facerig;
 
+// The key of edge ab, either way round.
+uint64_t edge_key(int a, int b) { return (uint64_t(std::min(a, b)) << 32) | uint32_t(std::max(a, b)); }
+
+// The input's vertices followed by the added ones.
+Points with_added(const Points& vertices, const std::vector<Vec3>& added) {
+  const Eigen::Index V = vertices.rows();
+  Points out(V + Eigen::Index(added.size()), 3);
+  out.topRows(V) = vertices;
+  for (size_t i = 0; i < added.size(); ++i) out.row(V + Eigen::Index(i)) = added[i].transpose();
+  return out;
+}
+
 // Midpoint subdivision, 1 triangle -> 4, positions only (UVs and materials
 // dropped). Each edge gets one new vertex shared by both its triangles, so
 // V' = V + E (about 4 V on a closed surface) and T' = 4 T.
@@ -40,8 +52,7 @@ Mesh subdivide(const Mesh& in) {
   std::vector<Vec3> added;
   added.reserve(static_cast<size_t>(3 * T / 2 + 16));
   auto mid = [&](int a, int b) {
-    const uint64_t key = (uint64_t(std::min(a, b)) << 32) | uint32_t(std::max(a, b));
-    auto [it, fresh] = midpoint.try_emplace(key, static_cast<int>(V + Eigen::Index(added.size())));
+    auto [it, fresh] = midpoint.try_emplace(edge_key(a, b), static_cast<int>(V + Eigen::Index(added.size())));
     if (fresh) added.push_back(0.5 * (in.vertices.row(a) + in.vertices.row(b)).transpose());
     return it->second;
   };
@@ -55,9 +66,7 @@ Mesh subdivide(const Mesh& in) {
     out.triangles.row(4 * t + 2) << c, ca, bc;
     out.triangles.row(4 * t + 3) << ab, bc, ca;
   }
-  out.vertices.resize(V + Eigen::Index(added.size()), 3);
-  out.vertices.topRows(V) = in.vertices;
-  for (size_t i = 0; i < added.size(); ++i) out.vertices.row(V + Eigen::Index(i)) = added[i].transpose();
+  out.vertices = with_added(in.vertices, added);
   return out;
 }
 
@@ -75,13 +84,12 @@ Mesh subdivide_in_thirds(const Mesh& in) {
   // The point k/3 (k = 1, 2) of the way from a to b.
   auto third = [&](int a, int b, int k) {
     const int lo = std::min(a, b), hi = std::max(a, b);
-    const uint64_t key = (uint64_t(lo) << 32) | uint32_t(hi);
-    auto it = first_third.find(key);
+    auto it = first_third.find(edge_key(a, b));
     if (it == first_third.end()) {
       const Vec3 pl = in.vertices.row(lo), ph = in.vertices.row(hi);
       const int i = point((2 * pl + ph) / 3);
       point((pl + 2 * ph) / 3);
-      it = first_third.emplace(key, i).first;
+      it = first_third.emplace(edge_key(a, b), i).first;
     }
     return it->second + ((a == lo) == (k == 1) ? 0 : 1);
   };
@@ -103,9 +111,7 @@ Mesh subdivide_in_thirds(const Mesh& in) {
         if (i + j < 2) out.triangles.row(k++) << P[i + 1][j], P[i + 1][j + 1], P[i][j + 1];
       }
   }
-  out.vertices.resize(V + Eigen::Index(added.size()), 3);
-  out.vertices.topRows(V) = in.vertices;
-  for (size_t i = 0; i < added.size(); ++i) out.vertices.row(V + Eigen::Index(i)) = added[i].transpose();
+  out.vertices = with_added(in.vertices, added);
   return out;
 }
 

@@ -131,9 +131,11 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options, const
   validate(mesh);
   d.analysis = analyse_surface(mesh, options.frame, &d.timings_ms);
   Stopwatch clock;
+  // (it refers to d.analysis, so it sees the levelled frame)
+  const SearchContext ctx{mesh, d.analysis, options.geometric, &d.traces};
   // The first pass looks for the front of the face only; the ears (a tenth
   // of the search) are found in the frame that is kept.
-  d.landmarks = find_front_landmarks({mesh, d.analysis, options.geometric, &d.traces});
+  d.landmarks = find_front_landmarks(ctx);
   d.timings_ms.emplace_back("search", clock.lap());
   // A hinted axis is the caller's: levelling would turn it.
   const bool hinted = options.frame.up_hint || options.frame.front_hint;
@@ -148,14 +150,13 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options, const
     d.landmarks = find_geometric_landmarks(mesh, d.analysis, options.geometric, &d.traces);
     d.timings_ms.emplace_back("levelled search", clock.lap());
   } else {
-    find_ears({mesh, d.analysis, options.geometric, &d.traces}, d.landmarks);
+    find_ears(ctx, d.landmarks);
     d.timings_ms.emplace_back("ears", clock.lap());
   }
   refuse_non_face(d.landmarks, d.analysis.frame);
   clock.lap();
   d.colours = vertex_colours(mesh, d.analysis.topology, textures);
   d.timings_ms.emplace_back("colour", clock.lap());
-  const SearchContext ctx{mesh, d.analysis, options.geometric, &d.traces};
   find_texture_landmarks(ctx, d.colours, options.texture_models, options.texture, d.landmarks);
   d.timings_ms.emplace_back("texture", clock.lap());
   d.timings_ms.emplace_back("total", total.lap());
