@@ -286,6 +286,8 @@ py::dict eyelid_of(const Eyelid& e) {
   out["centre_from"] = e.centre_from;
   out["vertices"] = int_array(e.vertices);
   out["turn"] = double_array(e.turn);
+  out["stretch"] = double_array(e.stretch);
+  out["slide"] = double_array(e.slide);
   out["upper_rim"] = int_array(e.upper_rim);
   out["lower_rim"] = int_array(e.lower_rim);
   out["eyeball_parts"] = e.eyeball_parts;
@@ -382,7 +384,8 @@ PYBIND11_MODULE(facerig_native, m) {
       .def("eyelid", [](const FaceRig& r, const std::string& side) { return eyelid_of(eyelid_side(r, side)); },
            py::arg("side"),
            "One eye ('L' or 'R'): {'centre', 'axis', 'radius', 'centre_from', 'vertices', 'turn' (radians at a\n"
-           "full blink), 'upper_rim', 'lower_rim', 'eyeball_parts', 'note'}.")
+           "full blink), 'stretch' (relative change of the distance from the axis), 'slide' (along the axis),\n"
+           "'upper_rim', 'lower_rim', 'eyeball_parts', 'note'}.")
       .def_property_readonly("followers", [](const FaceRig& r) {
         py::dict d;
         d["vertices"] = int_array(r.followers.vertices);

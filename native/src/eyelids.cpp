@@ -9,6 +9,7 @@
 
 #include "facerig/spatial_grid.hpp"
 #include "facerig/sphere_fit.hpp"
+#include "facerig/untangle.hpp"
 
 namespace facerig {
 namespace {
@@ -17,9 +18,22 @@ constexpr const char* kFitted = "eyeball part";
 // eyelid_gap leaves out this share of the opening at each corner, and the
 // turns ease in over it.
 constexpr double kGapTrim = 0.05;
+// The turns ease in over this share of the opening at each corner, within
+// the share eyelid_gap leaves out: where the rims' polylines cross into the
+// eased part, the vertex beyond is then closed too (eased over all of
+// kGapTrim, ICT 7104's right eye kept a gap of 1.0 % IOD where the corner
+// begins).
+constexpr double kEaseIn = 0.7 * kGapTrim;
 // Lid skin facing away from the eye counts as its outer surface down to
 // this share of the eyeball's radius inside the sphere (find_rims).
 constexpr double kPressed = 0.01;
+// untangle_closed moves a rim vertex no farther than this share of the
+// eyeball's radius from where it met the other rim: a triangle with all its
+// corners on the rim (where it zigzags) lies flat on the meeting line and
+// needs a little room to face the right way; more would open the eye (the
+// blink check allows 1 % of the inter-ocular distance, about 6 % of R).
+constexpr double kRimGive = 0.005;
+constexpr double kCornerGive = 0.03;
 constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)
 
 // A vertex in the eye's chart: along the axis, the angle about it (0 straight
@@ -344,6 +358,12 @@ bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid&
   return true;
 }
 
+// How near the centre lid skin may go: the eyeball's clearance round a
+// fitted eyeball, the guessed sphere itself otherwise.
+double lid_limit(const Eyelid& lid, const EyelidOptions& o) {
+  return lid.centre_from == kFitted ? (1 + o.lid_clearance) * lid.radius : lid.radius;
+}
+
 // What a full blink does to one vertex.
 struct Motion {
   double turn = 0, stretch = 0, slide = 0;
@@ -471,6 +491,26 @@ void unfold(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::unor
   }
 }
 
+// d (from the centre) moved out from the axis, where needed, to lie at
+// least `least` from the centre.
+Vec3 kept_out(const Eyelid& lid, const Vec3& d, double least) {
+  if (d.norm() >= least) return d;
+  const double s = d.dot(lid.axis);
+  const Vec3 q = d - s * lid.axis;
+  if (!(q.norm() > 0)) return d;
+  return s * lid.axis + q * (std::sqrt(std::max(0.0, least * least - s * s)) / q.norm());
+}
+
+// The motion (turn, stretch, slide) that takes d0 to d1 (both from the
+// centre): their coordinates about the axis, so any place can be reached;
+// none when either lies on the axis.
+std::optional<Motion> motion_between(const Eyelid& lid, const Vec3& d0, const Vec3& d1) {
+  const double s0 = d0.dot(lid.axis), s1 = d1.dot(lid.axis);
+  const Vec3 q0 = d0 - s0 * lid.axis, q1 = d1 - s1 * lid.axis;
+  if (!(q0.norm() > 0) || !(q1.norm() > 0)) return std::nullopt;
+  return Motion{std::atan2(q0.cross(q1).dot(lid.axis), q0.dot(q1)), q1.norm() / q0.norm() - 1, s1 - s0};
+}
+
 // What a full blink still turns over after `unfold`, untangled in the
 // closed lid: each lid vertex of such a triangle goes half way to the mean
 // of its neighbours' closed places, as Laplacian untangling does, and takes
@@ -513,16 +553,90 @@ void untangle(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::un
         if (!on_line || !meeting_point(d0.dot(lid.axis))) continue;
         d1 = *on_line - lid.centre;
       }
-      const double s0 = d0.dot(lid.axis), s1 = d1.dot(lid.axis);
-      const Vec3 q0 = d0 - s0 * lid.axis;
-      Vec3 q1 = d1 - s1 * lid.axis;
-      const double least = std::min(d0.norm(), lid_limit);
-      if (d1.norm() < least && q1.norm() > 0) q1 *= std::sqrt(std::max(0.0, least * least - s1 * s1)) / q1.norm();
-      if (!(q0.norm() > 0) || !(q1.norm() > 0)) continue;
-      values.at[r] = {std::atan2(q0.cross(q1).dot(lid.axis), q0.dot(q1)), q1.norm() / q0.norm() - 1, s1 - s0};
+      if (const std::optional<Motion> m = motion_between(lid, d0, kept_out(lid, d1, std::min(d0.norm(), lid_limit))))
+        values.at[r] = *m;
     }
     values.store(lid, topo, [](int) { return -1.0; });
   }
+}
+
+// What still turns over after `untangle`, mended in the closed lid by
+// moving corners the least that turns each such triangle back
+// (`untangle_triangles`): every skin corner of the lid's triangles, the
+// skin just beyond the lid too (at the eye's corners the rims' ends keep
+// still, and the triangles between them and the closing rims turn over
+// unless the skin round them gives), under the same limits: nothing nearer
+// the centre than `lid_limit`, nor than it was, and a rim vertex within
+// kRimGive of where it met the other rim. The Laplacian pass above mends
+// most; this one the triangles it cannot: those lying flat on the meeting
+// line with all their corners on the rims, and those at the corners.
+void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                     double lid_limit, int rounds) {
+  if (rounds <= 0 || lid.vertices.empty()) return;
+  std::unordered_set<int> rim(lid.upper_rim.begin(), lid.upper_rim.end());
+  rim.insert(lid.lower_rim.begin(), lid.lower_rim.end());
+  Points x = mesh.vertices;
+  blink(x, lid, 1.0);
+  const Points before = x;
+  const auto [lo, hi] = rims_span(before, lid);
+  auto measured = [&, lo = lo, hi = hi](double s) { return s > lo + kGapTrim * (hi - lo) && s < hi - kGapTrim * (hi - lo); };
+  std::vector<char> movable(static_cast<size_t>(topo.vertex_count()), 0);
+  for (Eigen::Index t : lid_triangles(lid, mesh)) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    for (int k = 0; k < 3; ++k) movable[c[k]] = skin[c[k]];
+  }
+  // (and every triangle those corners have: moving skin beyond the lid must not turn its other triangles over)
+  std::vector<Eigen::Vector3i> tris;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    if (c[0] != c[1] && c[1] != c[2] && c[0] != c[2] && (movable[c[0]] || movable[c[1]] || movable[c[2]]))
+      tris.push_back(c);
+  }
+  // How far each rim vertex may go: kCornerGive where it and its
+  // neighbours along the rim lie beyond the span eyelid_gap measures (the
+  // rims do not close fully there, and nothing measured leans on it), else
+  // kRimGive.
+  std::unordered_map<int, double> give;
+  for (const std::vector<int>* r : {&lid.upper_rim, &lid.lower_rim}) {
+    std::vector<std::pair<double, int>> along;
+    for (int v : *r) along.emplace_back((before.row(v).transpose() - lid.centre).dot(lid.axis), v);
+    std::sort(along.begin(), along.end());
+    auto beyond = [&](size_t i) { return i >= along.size() || !measured(along[i].first); };
+    for (size_t i = 0; i < along.size(); ++i) {
+      const bool corner = beyond(i) && (i == 0 || beyond(i - 1)) && beyond(i + 1);
+      give[along[i].second] = (corner ? kCornerGive : kRimGive) * lid.radius;
+    }
+  }
+  untangle_triangles(x, mesh.vertices, tris, movable, [&](int v, const Vec3& p) {
+    const Vec3 d0 = mesh.vertices.row(v).transpose() - lid.centre;
+    Vec3 d1 = p - lid.centre;
+    if (rim.count(v)) {
+      // Off the meeting line a little, not along it: where the rims run
+      // steeply (at the corners) a slide of a few thousandths of R opens a
+      // gap to the other rim of a third of a per cent of the IOD.
+      const Vec3 met = before.row(v).transpose() - lid.centre;
+      const double most = give.at(v);
+      Vec3 off = d1 - met;
+      off -= off.dot(lid.axis) * lid.axis;
+      d1 = met + (off.norm() > most ? Vec3(off * (most / off.norm())) : off);
+    }
+    return Vec3(lid.centre + kept_out(lid, d1, std::min(d0.norm(), lid_limit)));
+  }, UntangleOptions{UntangleOptions{}.least_area, rounds});
+  // Skin beyond the lid that moved joins it, with its copies.
+  std::vector<char> on_lid(static_cast<size_t>(topo.vertex_count()), 0);
+  for (int v : lid.vertices) on_lid[v] = 1;
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (!on_lid[v] && x.row(topo.representative[v]) != before.row(topo.representative[v])) {
+      lid.vertices.push_back(v);
+      lid.turn.push_back(0), lid.stretch.push_back(0), lid.slide.push_back(0);
+    }
+  LidValues values(lid, topo);
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (x.row(v) != before.row(v))
+      if (const std::optional<Motion> m = motion_between(lid, mesh.vertices.row(v).transpose() - lid.centre,
+                                                         x.row(v).transpose() - lid.centre))
+        values.at[v] = *m;
+  values.store(lid, topo, [](int) { return -1.0; });
 }
 
 Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
@@ -539,7 +653,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
   }
   const double s_lo = upper.front().s, s_hi = upper.back().s;
   const std::pair<double, double> closes = rims_span(mesh.vertices, lid);
-  const double lid_limit = lid.centre_from == kFitted ? (1 + o.lid_clearance) * lid.radius : lid.radius;
+  const double lid_limit = facerig::lid_limit(lid, o);
   std::unordered_set<int> on_rim(lid.upper_rim.begin(), lid.upper_rim.end());
   on_rim.insert(lid.lower_rim.begin(), lid.lower_rim.end());
   const double e = o.squeeze;
@@ -574,9 +688,9 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
       lift = (1 - t) * (r_meet - rl) + t * (r_meet - ru);
     }
     // Full within inner_reach, and eased in over the opening's last few per
-    // cent at each corner (those eyelid_gap leaves out), where it closes over
-    // a short way and would fold.
-    const double ends = std::min(c.s - closes.first, closes.second - c.s) / (kGapTrim * (closes.second - closes.first));
+    // cent at each corner (kEaseIn, within those eyelid_gap leaves out), where
+    // it closes over a short way and would fold.
+    const double ends = std::min(c.s - closes.first, closes.second - c.s) / (kEaseIn * (closes.second - closes.first));
     const double reach = fade((c.r / lid.radius - o.inner_reach) / (o.outer_reach - o.inner_reach)) * (1 - fade(ends));
     turn *= reach;
     // Matching the rims' distances never takes skin into the eyeball: none
@@ -604,6 +718,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     return lid.centre + s * lid.axis + rho * (std::cos(theta) * f.front + std::sin(theta) * f.up);
   };
   untangle(lid, mesh, topo, on_rim, near, o.untangle_rounds, lid_limit, meeting_point);
+  untangle_closed(lid, mesh, topo, skin, lid_limit, o.mend_rounds);
   return lid;
 }
 
@@ -711,6 +826,8 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
     place_eyeball(own, mesh, parts, skin, l[Landmark::eye_inner_R].position, l[Landmark::eye_outer_R].position, f);
     rig.right = mirrored_lid(mesh, topo, skin, lid_skin, rig.left, *mirror);
     rig.right.eyeball_parts = own.eyeball_parts;
+    // (a mirror-image skin may still be triangulated otherwise on this side)
+    untangle_closed(rig.right, mesh, topo, skin, lid_limit(rig.right, o), o.mend_rounds);
   } else {
     rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
                              l[Landmark::eye_outer_R].position, f, o);

@@ -129,7 +129,12 @@ TEST(Eyelids, UntanglingMendsFoldsWhereTheRimsZigzag) {
   }
   EyelidOptions stiff_only;
   stiff_only.untangle_rounds = 0;
+  stiff_only.mend_rounds = 0;
   const int stiffened = turned_over(e, build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f, stiff_only).left);
+  // Mending alone (no Laplacian untangling) mends them too.
+  EyelidOptions mend_only;
+  mend_only.untangle_rounds = 0;
+  EXPECT_EQ(turned_over(e, build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f, mend_only).left), 0);
   const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
   const int untangled = turned_over(e, lid);
   EXPECT_GT(stiffened, 0);  // 6 as written

@@ -48,6 +48,10 @@ struct EyelidOptions {
   int unfold_rounds = 40;
   // Rounds of untangling what still turns over in the closed lid.
   int untangle_rounds = 40;
+  // Sweeps of mending, corner by corner, what untangling leaves turned over
+  // (`untangle_triangles`; over ICT 7000-7011 and 7100-7107 full blinks
+  // turned 519 triangles over before it and 15 after).
+  int mend_rounds = 200;
 };
 
 struct Eyelid {
