@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "facerig/unfold_field.hpp"
 
@@ -45,6 +46,32 @@ void mirror_right_from_left(std::vector<LinearMuscle>& muscles, const ExactMirro
   }
 }
 
+// Muscles that lie side by side and pull the same way, so that they fold
+// the skin between them when they contract together although neither
+// does alone: the levator labii superioris and its alaeque nasi part
+// (ICT 7006's disgust: 4 triangles beside the nose wing turned over). Each
+// such pair, on each side, is unfolded as one (unfold_fields). Only these:
+// unfolding every overlapping pair also eased muscles that pull against
+// each other (zygomatic major and orbicularis oris), and smiles lost half
+// their lift at the mouth corners.
+constexpr std::pair<const char*, const char*> kSideBySide[] = {
+    {"levator_labii_superioris", "levator_labii_alaeque_nasi"},
+};
+
+void unfold_side_by_side(std::vector<MuscleField>& fields, const Mesh& mesh, const Topology& topo) {
+  auto named = [&](const std::string& name) -> MuscleField* {
+    for (MuscleField& f : fields)
+      if (f.name == name) return &f;
+    return nullptr;
+  };
+  for (const auto& [a, b] : kSideBySide)
+    for (const char* side : {"_L", "_R"}) {
+      MuscleField* fa = named(std::string(a) + side);
+      MuscleField* fb = named(std::string(b) + side);
+      if (fa && fb) unfold_fields({fa, fb}, mesh, topo, kUnfoldRounds);
+    }
+}
+
 }  // namespace
 
 MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
@@ -81,6 +108,7 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
   for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
   for (MuscleField& f : fields) unfold_field(f, mesh, topo, kUnfoldRounds);
+  unfold_side_by_side(fields, mesh, topo);
   return fields;
 }
 

@@ -1,7 +1,6 @@
 #include "facerig/unfold_field.hpp"
 
 #include <algorithm>
-#include <utility>
 #include <vector>
 
 namespace facerig {
@@ -16,19 +15,32 @@ constexpr double kDamping = 0.8;
 
 }  // namespace
 
-int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int rounds) {
-  // Displacement by representative (copies of one position share it), in
-  // slots: slot[r] is r's place in reps and moved, -1 off the field.
+int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds) {
+  // Displacements by representative (copies of one position share them),
+  // in slots: slot[r] is r's place in reps, -1 off every field; own[m][s]
+  // is field m's displacement there (zero where m does not reach: `reaches`).
   std::vector<int> slot(static_cast<size_t>(topo.vertex_count()), -1), reps;
-  std::vector<Vec3> moved;
-  for (size_t i = 0; i < field.vertices.size(); ++i) {
-    const int r = topo.representative[field.vertices[i]];
-    if (slot[r] >= 0) continue;
-    slot[r] = static_cast<int>(reps.size());
-    reps.push_back(r);
-    moved.push_back(field.displacement[i]);
-  }
-  std::vector<int> reached;  // triangles with a corner in the field, each once
+  for (const MuscleField* f : fields)
+    for (int v : f->vertices) {
+      const int r = topo.representative[v];
+      if (slot[r] >= 0) continue;
+      slot[r] = static_cast<int>(reps.size());
+      reps.push_back(r);
+    }
+  const size_t n = reps.size(), k_fields = fields.size();
+  std::vector<std::vector<Vec3>> own(k_fields, std::vector<Vec3>(n, Vec3::Zero()));
+  std::vector<std::vector<char>> reaches(k_fields, std::vector<char>(n, 0));
+  for (size_t m = 0; m < k_fields; ++m)
+    for (size_t i = 0; i < fields[m]->vertices.size(); ++i) {
+      const size_t s = static_cast<size_t>(slot[topo.representative[fields[m]->vertices[i]]]);
+      if (reaches[m][s]) continue;
+      reaches[m][s] = 1;
+      own[m][s] = fields[m]->displacement[i];
+    }
+  std::vector<Vec3> total(n, Vec3::Zero());  // the fields' sum
+  for (size_t m = 0; m < k_fields; ++m)
+    for (size_t s = 0; s < n; ++s) total[s] += own[m][s];
+  std::vector<int> reached;  // triangles with a corner in a field, each once
   std::vector<char> listed(static_cast<size_t>(mesh.triangles.rows()), 0);
   for (int r : reps)
     for (int k = topo.face_offsets[r]; k < topo.face_offsets[r + 1]; ++k)
@@ -40,7 +52,7 @@ int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int
     const int v = mesh.triangles(t, k);
     Vec3 p = mesh.vertices.row(v).transpose();
     const int s = slot[topo.representative[v]];
-    if (posed && s >= 0) p += moved[static_cast<size_t>(s)];
+    if (posed && s >= 0) p += total[static_cast<size_t>(s)];
     return p;
   };
   auto normal = [&](int t, bool posed) {
@@ -57,24 +69,34 @@ int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int
   };
   std::vector<int> folds = folded();
   // Evened out first; damped (with the ring round each corner, so the dip
-  // has no step at its edge) only where that leaves folds.
-  std::vector<char> eased(reps.size());
+  // has no step at its edge) only where that leaves folds. Each field is
+  // eased on its own vertices only, with its own neighbours' values: easing
+  // is linear, so their sum is eased alike, and no field spreads.
+  std::vector<char> eased(n);
+  std::vector<int> next_slot;  // the eased slots, and their new values k_fields at a time
+  std::vector<Vec3> next_value, sum(k_fields);
   for (int round = 0; round < 2 * rounds && !folds.empty(); ++round) {
     const double damp = round >= rounds ? kDamping : 1.0;
-    std::vector<std::pair<int, Vec3>> next;
+    next_slot.clear();
+    next_value.clear();
     std::fill(eased.begin(), eased.end(), 0);
     auto ease = [&](int r) {
       const int s = slot[r];
-      if (s < 0 || eased[s]) return;
-      eased[s] = 1;
-      Vec3 sum = Vec3::Zero();
-      int n = 0;
+      if (s < 0 || eased[static_cast<size_t>(s)]) return;
+      eased[static_cast<size_t>(s)] = 1;
+      std::fill(sum.begin(), sum.end(), Vec3::Zero());
+      int count = 0;
       topo.for_each_neighbour(r, [&](int u) {
-        if (slot[u] >= 0) sum += moved[static_cast<size_t>(slot[u])];
-        ++n;
+        if (slot[u] >= 0)
+          for (size_t m = 0; m < k_fields; ++m) sum[m] += own[m][static_cast<size_t>(slot[u])];
+        ++count;
       });
-      const Vec3& own = moved[static_cast<size_t>(s)];
-      next.emplace_back(s, damp * 0.5 * (own + (n ? Vec3(sum / n) : own)));
+      next_slot.push_back(s);
+      for (size_t m = 0; m < k_fields; ++m) {
+        const Vec3& d = own[m][static_cast<size_t>(s)];
+        next_value.push_back(reaches[m][static_cast<size_t>(s)] ? Vec3(damp * 0.5 * (d + (count ? Vec3(sum[m] / count) : d)))
+                                                                : d);
+      }
     };
     for (int t : folds)
       for (int k = 0; k < 3; ++k) {
@@ -82,12 +104,21 @@ int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int
         ease(r);
         if (damp < 1) topo.for_each_neighbour(r, ease);
       }
-    for (const auto& [s, d] : next) moved[static_cast<size_t>(s)] = d;
+    for (size_t i = 0; i < next_slot.size(); ++i) {
+      const size_t s = static_cast<size_t>(next_slot[i]);
+      total[s] = Vec3::Zero();
+      for (size_t m = 0; m < k_fields; ++m) total[s] += own[m][s] = next_value[i * k_fields + m];
+    }
     folds = folded();
   }
-  for (size_t i = 0; i < field.vertices.size(); ++i)
-    field.displacement[i] = moved[static_cast<size_t>(slot[topo.representative[field.vertices[i]]])];
+  for (size_t m = 0; m < k_fields; ++m)
+    for (size_t i = 0; i < fields[m]->vertices.size(); ++i)
+      fields[m]->displacement[i] = own[m][static_cast<size_t>(slot[topo.representative[fields[m]->vertices[i]]])];
   return static_cast<int>(folds.size());
+}
+
+int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int rounds) {
+  return unfold_fields({&field}, mesh, topo, rounds);
 }
 
 }  // namespace facerig

@@ -9,10 +9,11 @@ namespace facerig {
 namespace {
 using namespace testing;
 
-// The triangles of `mesh` that rest + field turns over.
-int folds(const Mesh& mesh, const MuscleField& f) {
+// The triangles of `mesh` that rest + the fields' sum turns over.
+int folds(const Mesh& mesh, const std::vector<const MuscleField*>& fields) {
   Points x = mesh.vertices;
-  for (size_t i = 0; i < f.vertices.size(); ++i) x.row(f.vertices[i]) += f.displacement[i].transpose();
+  for (const MuscleField* f : fields)
+    for (size_t i = 0; i < f->vertices.size(); ++i) x.row(f->vertices[i]) += f->displacement[i].transpose();
   int count = 0;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
     auto n = [&](const Points& p) {
@@ -23,6 +24,8 @@ int folds(const Mesh& mesh, const MuscleField& f) {
   }
   return count;
 }
+
+int folds(const Mesh& mesh, const MuscleField& f) { return folds(mesh, std::vector<const MuscleField*>{&f}); }
 
 // Every vertex of the grid within `radius` of the centre, displaced by `at`.
 template <class F>
@@ -90,6 +93,25 @@ TEST(UnfoldField, CopiesOfAVertexMoveAlike) {
   EXPECT_EQ(unfold_field(f, fan, topo, 30), 0);
   EXPECT_EQ(folds(fan, f), 0);
   EXPECT_EQ(f.displacement[0], f.displacement[1]);
+}
+
+TEST(UnfoldField, MendsTwoFieldsThatFoldOnlyTogether) {
+  // Each compresses x by 0.7 (no fold alone); together by 1.4, past zero.
+  // The right one reaches a little further than the left.
+  const Mesh grid = flat_grid(21, 1.0);
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField a = field_on(grid, 0.5, [](const Vec3& p) { return Vec3(-0.7 * p.x(), 0, 0); });
+  MuscleField b = field_on(grid, 0.6, [](const Vec3& p) { return Vec3(-0.7 * p.x(), 0, 0); });
+  ASSERT_EQ(folds(grid, a), 0);
+  ASSERT_EQ(folds(grid, b), 0);
+  ASSERT_GT(folds(grid, {&a, &b}), 20);
+  const std::vector<int> reached_a = a.vertices, reached_b = b.vertices;
+  EXPECT_EQ(unfold_fields({&a, &b}, grid, topo, 30), 0);
+  EXPECT_EQ(folds(grid, {&a, &b}), 0);
+  EXPECT_EQ(folds(grid, a), 0);
+  EXPECT_EQ(folds(grid, b), 0);
+  EXPECT_EQ(a.vertices, reached_a);  // neither spreads
+  EXPECT_EQ(b.vertices, reached_b);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #pragma once
 // A muscle's field made gentle enough that it never turns a triangle over.
+#include <vector>
+
 #include "facerig/mesh.hpp"
 #include "facerig/muscle_models.hpp"
 #include "facerig/topology.hpp"
@@ -19,11 +21,18 @@ namespace facerig {
 // pull folds (the scan, ICT heads, in disgust). Only vertices near such
 // triangles change; the field still reaches only the vertices it reached.
 // Each muscle on its own: two that overlap (levator labii and its alaeque
-// nasi part) can still fold a triangle between them.
+// nasi part) can still fold a triangle between them; unfold_fields mends
+// such a group.
 //
 // Inputs: `field` over the vertices of `mesh` at rest (copies welded by
 // `topo` move alike and stay so).
 // Returns how many triangles still turn over (0 when it succeeded).
 int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int rounds);
+
+// The same for muscles contracting together: where their summed fields
+// would turn a triangle over, each is eased there as above, on its own
+// vertices (none spreads, and easing being linear, their sum is eased
+// alike). Returns how many triangles the sum still turns over.
+int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds);
 
 }  // namespace facerig
