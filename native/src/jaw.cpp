@@ -23,8 +23,10 @@ double smoothstep(double x) {
 // width (corner to corner) below the mouth on ICT's heads, the scan, the
 // sample head and the MediaPipe mask alike; in head widths or eye distances
 // the mask differs (its width is the face's, its outer eye corners are the
-// detector's least sure). The jaw's angles lie a little lower under the hinges.
-constexpr double kChinDrop = 1.1, kAngleExtra = 0.15;
+// detector's least sure). The jaw's angles lie a little lower under the
+// hinges: 0.05 mouth widths (0.15 let ICT 7100's jaw reach the neck, 0.5 %
+// IOD of motion 0.45 W below the mouth; ICT's jawOpen cosine fell by 0.002).
+constexpr double kChinDrop = 1.1, kAngleExtra = 0.05;
 // In front of the hinges the weight rises over this band (head widths): the
 // skin over the ramus stretches; a narrow band folds it when the jaw turns.
 constexpr double kBehindBand = 0.08;
