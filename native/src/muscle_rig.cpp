@@ -49,13 +49,16 @@ void mirror_right_from_left(std::vector<LinearMuscle>& muscles, const ExactMirro
 // Muscles that lie side by side and pull the same way, so that they fold
 // the skin between them when they contract together although neither
 // does alone: the levator labii superioris and its alaeque nasi part
-// (ICT 7006's disgust: 4 triangles beside the nose wing turned over). Each
+// (ICT 7006's disgust: 4 triangles beside the nose wing turned over), the
+// zygomatic major and the risorius (the MediaPipe mask's "ee": 2 at the
+// rim by the jaw, with the jaw a little open). Each
 // such pair, on each side, is unfolded as one (unfold_fields). Only these:
 // unfolding every overlapping pair also eased muscles that pull against
 // each other (zygomatic major and orbicularis oris), and smiles lost half
 // their lift at the mouth corners.
 constexpr std::pair<const char*, const char*> kSideBySide[] = {
     {"levator_labii_superioris", "levator_labii_alaeque_nasi"},
+    {"zygomatic_major", "risorius"},
 };
 
 void unfold_side_by_side(std::vector<MuscleField>& fields, const Mesh& mesh, const Topology& topo) {

@@ -23,7 +23,8 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
 // The fields of muscles already placed (read back from a rig file, edited by
 // hand) over the skin vertices, in FaceMuscles' order, each unfolded
 // (unfold_field): at full contraction no muscle on its own turns a triangle
-// over; nor do the two levator labii of a side together (unfold_fields).
+// over; nor do muscles side by side that pull one way (the two levator
+// labii of a side; zygomatic major and risorius) together (unfold_fields).
 std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                                        const FaceMuscles& muscles);
 
