@@ -79,6 +79,7 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
   Vec3 floor_normal = jaw.axis.cross(chin_floor - angle_floor).normalized();
   if (floor_normal.dot(f.up) < 0) floor_normal = -floor_normal;
   const double neck_band = o.neck_band * w;
+  const Vec3 mid_hinge = 0.5 * (jaw.hinge_L + jaw.hinge_R);
   // Separate parts: a small one (a tooth) moves whole, with the jaw when
   // its centre lies under the cut (upper incisors reach below the lip line,
   // their centres do not); a large one (ICT's gums and tongue are one piece)
@@ -114,8 +115,14 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
     if (!skin[v]) {
       weight = part_weight[topo.part[v]] >= 0 ? part_weight[topo.part[v]] : smoothstep(below / band);
     } else if (below > 0) {
-      const Vec3& m = (p - jaw.hinge_L).norm() < (p - jaw.hinge_R).norm() ? jaw.hinge_L : jaw.hinge_R;
-      weight = std::clamp((p - m).norm() / (chin_lip - m).norm(), 0.0, 1.0) * smoothstep(below / band) *
+      // The paper's ratio from the nearer hinge, blended across the midline
+      // (over a mouth width): with the hinges found a little asymmetric the
+      // two ratios differ there, and the switch made a seam under the lower
+      // lip (ICT 7104: weights 0.90 and 0.97 an edge apart, 2 triangles
+      // turned over in mouth open).
+      auto ratio = [&](const Vec3& m) { return std::clamp((p - m).norm() / (chin_lip - m).norm(), 0.0, 1.0); };
+      const double to_left = smoothstep(0.5 + (p - mid_hinge).dot(jaw.axis) / mouth_width);
+      weight = ((1 - to_left) * ratio(jaw.hinge_R) + to_left * ratio(jaw.hinge_L)) * smoothstep(below / band) *
                smoothstep((p - on_cut).dot(ahead_dir) / (kBehindBand * w)) *
                smoothstep(0.5 + (p - chin_floor).dot(floor_normal) / neck_band);
     }

@@ -105,6 +105,31 @@ TEST(Jaw, BlendsAcrossTheCutAndTheNeckBelow) {
   EXPECT_GT(w.at(chin), 0.9);
 }
 
+TEST(Jaw, WeightsHaveNoSeamWhereTheNearerHingeChanges) {
+  // The right hinge found far behind the left: the two hinges' ratios
+  // differ where either hinge is the nearer, and taking the nearer one's
+  // made a step there. Across that line the weight changes no faster than
+  // beside it.
+  Scene s = scene();
+  const Vec3 left(7.0, -1.0, -2.0), right(-7.0, -1.0, -6.0);
+  set(s.l, Landmark::jaw_hinge_R, right);
+  const auto w = weight_of(build_jaw(s.mesh, s.topo, s.skin, s.l, s.f));
+  auto nearer_left = [&](const Vec3& p) { return (p - left).norm() < (p - right).norm(); };
+  double across = 0, beside = 0;
+  for (const auto& [v, x] : w) {
+    const Vec3 p = s.mesh.vertices.row(v).transpose();
+    if (!s.skin[v] || p.y() > -4.5 || p.z() < 0) continue;  // the chin, below the cut's blend
+    s.topo.for_each_neighbour(v, [&](int u) {
+      const Vec3 q = s.mesh.vertices.row(u).transpose();
+      const double rate = std::abs(x - (w.count(u) ? w.at(u) : 0.0)) / (q - p).norm();
+      double& most = nearer_left(p) != nearer_left(q) ? across : beside;
+      most = std::max(most, rate);
+    });
+  }
+  ASSERT_GT(beside, 0);
+  EXPECT_LT(across, 1.2 * beside);
+}
+
 TEST(Jaw, LowerTeethFollowRigidlyUpperTeethStay) {
   const Scene s = scene();
   const auto w = weight_of(build_jaw(s.mesh, s.topo, s.skin, s.l, s.f));

@@ -33,7 +33,8 @@ struct JawRig {
 
 // Paper 3.3: for a skin vertex F on the jaw's side of the cut, with M the
 // nearer hinge and Mc the lower lip's centre, w = |M F| / |M Mc| clipped to
-// [0, 1], times the blend across the cut. Small separate parts (teeth)
+// [0, 1] (the two hinges' ratios blended over a mouth width across the
+// midline, so the weight has no seam there), times the blend across the cut. Small separate parts (teeth)
 // whose centre lies on the jaw's side follow rigidly (w = 1), the others
 // (upper teeth, eyeballs) do not move; larger parts (gums and tongue in one
 // piece) are cut like the skin.
