@@ -34,6 +34,8 @@ constexpr double kPressed = 0.01;
 // blink check allows 1 % of the inter-ocular distance, about 6 % of R).
 constexpr double kRimGive = 0.005;
 constexpr double kCornerGive = 0.03;
+// ... doubled this many times at most, where triangles are still turned over.
+constexpr int kGiveSteps = 4;
 constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)
 
 // A vertex in the eye's chart: along the axis, the angle about it (0 straight
@@ -571,7 +573,7 @@ void untangle(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::un
 // most; this one the triangles it cannot: those lying flat on the meeting
 // line with all their corners on the rims, and those at the corners.
 void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                     double lid_limit, int rounds) {
+                     double lid_limit, int rounds, double most_gap) {
   if (rounds <= 0 || lid.vertices.empty()) return;
   std::unordered_set<int> rim(lid.upper_rim.begin(), lid.upper_rim.end());
   rim.insert(lid.lower_rim.begin(), lid.lower_rim.end());
@@ -607,7 +609,7 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
       give[along[i].second] = (corner ? kCornerGive : kRimGive) * lid.radius;
     }
   }
-  untangle_triangles(x, mesh.vertices, tris, movable, [&](int v, const Vec3& p) {
+  auto constrain = [&](int v, const Vec3& p) {
     const Vec3 d0 = mesh.vertices.row(v).transpose() - lid.centre;
     Vec3 d1 = p - lid.centre;
     if (rim.count(v)) {
@@ -621,7 +623,32 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
       d1 = met + (off.norm() > most ? Vec3(off * (most / off.norm())) : off);
     }
     return Vec3(lid.centre + kept_out(lid, d1, std::min(d0.norm(), lid_limit)));
-  }, UntangleOptions{UntangleOptions{}.least_area, rounds});
+  };
+  // Where triangles are still turned over, their rim corners get twice the
+  // room, and again: the room a rim needs is taken only where it is needed
+  // (everywhere, 4 times as much mended 15 -> 6 triangles over ICT's 20
+  // heads, and widened the gap where nothing needed it).
+  most_gap = std::max(most_gap, eyelid_gap(before, lid));
+  for (int step = 0;; ++step) {
+    const Points last = x;
+    untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, rounds});
+    if (step > 0 && eyelid_gap(x, lid) > most_gap) {  // (that room opened the eye: back to the last)
+      x = last;
+      break;
+    }
+    if (step == kGiveSteps) break;
+    bool widened = false;
+    for (const Eigen::Vector3i& t : tris) {
+      auto normal = [&](const Points& p) {
+        const Vec3 a = p.row(t[0]).transpose();
+        return Vec3((p.row(t[1]).transpose() - a).cross(p.row(t[2]).transpose() - a));
+      };
+      if (normal(mesh.vertices).dot(normal(x)) > 0) continue;
+      for (int k = 0; k < 3; ++k)
+        if (const auto it = give.find(t[k]); it != give.end()) it->second *= 2, widened = true;
+    }
+    if (!widened) break;
+  }
   // Skin beyond the lid that moved joins it, with its copies.
   std::vector<char> on_lid(static_cast<size_t>(topo.vertex_count()), 0);
   for (int v : lid.vertices) on_lid[v] = 1;
@@ -641,7 +668,7 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
 
 Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                     const std::vector<char>& lid_skin, const std::vector<std::vector<int>>& parts, const Vec3& inner, const Vec3& outer,
-                    const HeadFrame& f, const EyelidOptions& o) {
+                    const HeadFrame& f, const EyelidOptions& o, double most_gap) {
   Eyelid lid;
   lid.axis = -f.left;  // about the right: a positive turn takes the front up
   place_eyeball(lid, mesh, parts, skin, inner, outer, f);
@@ -718,7 +745,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     return lid.centre + s * lid.axis + rho * (std::cos(theta) * f.front + std::sin(theta) * f.up);
   };
   untangle(lid, mesh, topo, on_rim, near, o.untangle_rounds, lid_limit, meeting_point);
-  untangle_closed(lid, mesh, topo, skin, lid_limit, o.mend_rounds);
+  untangle_closed(lid, mesh, topo, skin, lid_limit, o.mend_rounds, most_gap);
   return lid;
 }
 
@@ -818,19 +845,20 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
       throw InputError(std::string("the eyelids need the eye corners; ") + landmark_name(k) + " is missing");
   const auto parts = vertices_by_part(topo);
   const std::vector<char> lid_skin = lid_surface(mesh, skin);
+  const double most_gap = o.mend_gap * (l[Landmark::eye_outer_L].position - l[Landmark::eye_outer_R].position).norm();
   EyelidRig rig;
   rig.left = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_L].position,
-                          l[Landmark::eye_outer_L].position, f, o);
+                          l[Landmark::eye_outer_L].position, f, o, most_gap);
   if (mirror && !rig.left.vertices.empty()) {
     Eyelid own;  // (only for its eyeball's parts: what never moves)
     place_eyeball(own, mesh, parts, skin, l[Landmark::eye_inner_R].position, l[Landmark::eye_outer_R].position, f);
     rig.right = mirrored_lid(mesh, topo, skin, lid_skin, rig.left, *mirror);
     rig.right.eyeball_parts = own.eyeball_parts;
     // (a mirror-image skin may still be triangulated otherwise on this side)
-    untangle_closed(rig.right, mesh, topo, skin, lid_limit(rig.right, o), o.mend_rounds);
+    untangle_closed(rig.right, mesh, topo, skin, lid_limit(rig.right, o), o.mend_rounds, most_gap);
   } else {
     rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
-                             l[Landmark::eye_outer_R].position, f, o);
+                             l[Landmark::eye_outer_R].position, f, o, most_gap);
   }
   return rig;
 }

@@ -50,8 +50,12 @@ struct EyelidOptions {
   int untangle_rounds = 40;
   // Sweeps of mending, corner by corner, what untangling leaves turned over
   // (`untangle_triangles`; over ICT 7000-7011 and 7100-7107 full blinks
-  // turned 519 triangles over before it and 15 after).
+  // turned 519 triangles over before it and 5 after).
   int mend_rounds = 200;
+  // Mending leaves the rims no farther apart than this share of the
+  // inter-ocular distance (outer eye corners), or than they were before it:
+  // a full blink closes to 1 %.
+  double mend_gap = 0.0095;
 };
 
 struct Eyelid {
