@@ -27,14 +27,15 @@ constexpr double kEaseIn = 0.7 * kGapTrim;
 // Lid skin facing away from the eye counts as its outer surface down to
 // this share of the eyeball's radius inside the sphere (find_rims).
 constexpr double kPressed = 0.01;
-// untangle_closed moves a rim vertex no farther than this share of the
-// eyeball's radius from where it met the other rim: a triangle with all its
-// corners on the rim (where it zigzags) lies flat on the meeting line and
-// needs a little room to face the right way; more would open the eye (the
-// blink check allows 1 % of the inter-ocular distance, about 6 % of R).
+// untangle_closed first moves a rim vertex no farther than this share of
+// the eyeball's radius from where it met the other rim: a triangle with all
+// its corners on the rim (where it zigzags) lies flat on the meeting line
+// and needs a little room to face the right way; more opens the eye (a
+// closed eye is open by at most 1 % of the inter-ocular distance, about 6 %
+// of R). Beyond the span eyelid_gap measures (the corners) kCornerGive.
 constexpr double kRimGive = 0.005;
 constexpr double kCornerGive = 0.03;
-// ... doubled this many times at most, where triangles are still turned over.
+// Each doubled this many times at most, where triangles are still turned over.
 constexpr int kGiveSteps = 4;
 constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)
 
@@ -437,15 +438,19 @@ std::vector<Eigen::Index> lid_triangles(const Eyelid& lid, const Mesh& mesh) {
   return out;
 }
 
-// Whether triangle t, not degenerate as modelled, faces the other way at x.
-bool turned_over(const Mesh& mesh, const Points& x, Eigen::Index t) {
+// Whether the triangle with corners c, not degenerate at rest, faces the other way at x.
+bool faces_back(const Points& rest, const Points& x, const Eigen::Vector3i& c) {
   auto normal = [&](const Points& p) {
-    const Vec3 a = p.row(mesh.triangles(t, 0)).transpose(), b = p.row(mesh.triangles(t, 1)).transpose(),
-               c = p.row(mesh.triangles(t, 2)).transpose();
-    return Vec3((b - a).cross(c - a));
+    const Vec3 a = p.row(c[0]).transpose();
+    return Vec3((p.row(c[1]).transpose() - a).cross(p.row(c[2]).transpose() - a));
   };
-  const Vec3 before = normal(mesh.vertices);
+  const Vec3 before = normal(rest);
   return before.squaredNorm() > 0 && before.dot(normal(x)) <= 0;
+}
+
+// The same for triangle t of the mesh.
+bool turned_over(const Mesh& mesh, const Points& x, Eigen::Index t) {
+  return faces_back(mesh.vertices, x, mesh.triangles.row(t).transpose());
 }
 
 // Where a full blink still turns a triangle over, it is made to turn as
@@ -562,94 +567,31 @@ void untangle(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::un
   }
 }
 
-// What still turns over after `untangle`, mended in the closed lid by
-// moving corners the least that turns each such triangle back
-// (`untangle_triangles`): every skin corner of the lid's triangles, the
-// skin just beyond the lid too (at the eye's corners the rims' ends keep
-// still, and the triangles between them and the closing rims turn over
-// unless the skin round them gives), under the same limits: nothing nearer
-// the centre than `lid_limit`, nor than it was, and a rim vertex within
-// kRimGive of where it met the other rim. The Laplacian pass above mends
-// most; this one the triangles it cannot: those lying flat on the meeting
-// line with all their corners on the rims, and those at the corners.
-void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                     double lid_limit, int rounds, double most_gap) {
-  if (rounds <= 0 || lid.vertices.empty()) return;
-  std::unordered_set<int> rim(lid.upper_rim.begin(), lid.upper_rim.end());
-  rim.insert(lid.lower_rim.begin(), lid.lower_rim.end());
-  Points x = mesh.vertices;
-  blink(x, lid, 1.0);
-  const Points before = x;
-  const auto [lo, hi] = rims_span(before, lid);
-  auto measured = [&, lo = lo, hi = hi](double s) { return s > lo + kGapTrim * (hi - lo) && s < hi - kGapTrim * (hi - lo); };
-  std::vector<char> movable(static_cast<size_t>(topo.vertex_count()), 0);
-  for (Eigen::Index t : lid_triangles(lid, mesh)) {
-    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
-    for (int k = 0; k < 3; ++k) movable[c[k]] = skin[c[k]];
-  }
-  // (and every triangle those corners have: moving skin beyond the lid must not turn its other triangles over)
-  std::vector<Eigen::Vector3i> tris;
-  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
-    if (c[0] != c[1] && c[1] != c[2] && c[0] != c[2] && (movable[c[0]] || movable[c[1]] || movable[c[2]]))
-      tris.push_back(c);
-  }
-  // How far each rim vertex may go: kCornerGive where it and its
-  // neighbours along the rim lie beyond the span eyelid_gap measures (the
-  // rims do not close fully there, and nothing measured leans on it), else
-  // kRimGive.
-  std::unordered_map<int, double> give;
+// How far each rim vertex of the lid closed at `closed` may move while
+// mending: kCornerGive times the radius where it and its neighbours along
+// the rim lie beyond the span eyelid_gap measures (the rims do not close
+// fully there, and nothing measured leans on it), else kRimGive times it.
+std::unordered_map<int, double> rim_room(const Eyelid& lid, const Points& closed) {
+  const auto [lo, hi] = rims_span(closed, lid);
+  auto beyond = [&, lo = lo, hi = hi](double s) { return s <= lo + kGapTrim * (hi - lo) || s >= hi - kGapTrim * (hi - lo); };
+  std::unordered_map<int, double> room;
   for (const std::vector<int>* r : {&lid.upper_rim, &lid.lower_rim}) {
     std::vector<std::pair<double, int>> along;
-    for (int v : *r) along.emplace_back((before.row(v).transpose() - lid.centre).dot(lid.axis), v);
+    for (int v : *r) along.emplace_back((closed.row(v).transpose() - lid.centre).dot(lid.axis), v);
     std::sort(along.begin(), along.end());
-    auto beyond = [&](size_t i) { return i >= along.size() || !measured(along[i].first); };
     for (size_t i = 0; i < along.size(); ++i) {
-      const bool corner = beyond(i) && (i == 0 || beyond(i - 1)) && beyond(i + 1);
-      give[along[i].second] = (corner ? kCornerGive : kRimGive) * lid.radius;
+      const bool corner = beyond(along[i].first) && (i == 0 || beyond(along[i - 1].first)) &&
+                          (i + 1 == along.size() || beyond(along[i + 1].first));
+      room[along[i].second] = (corner ? kCornerGive : kRimGive) * lid.radius;
     }
   }
-  auto constrain = [&](int v, const Vec3& p) {
-    const Vec3 d0 = mesh.vertices.row(v).transpose() - lid.centre;
-    Vec3 d1 = p - lid.centre;
-    if (rim.count(v)) {
-      // Off the meeting line a little, not along it: where the rims run
-      // steeply (at the corners) a slide of a few thousandths of R opens a
-      // gap to the other rim of a third of a per cent of the IOD.
-      const Vec3 met = before.row(v).transpose() - lid.centre;
-      const double most = give.at(v);
-      Vec3 off = d1 - met;
-      off -= off.dot(lid.axis) * lid.axis;
-      d1 = met + (off.norm() > most ? Vec3(off * (most / off.norm())) : off);
-    }
-    return Vec3(lid.centre + kept_out(lid, d1, std::min(d0.norm(), lid_limit)));
-  };
-  // Where triangles are still turned over, their rim corners get twice the
-  // room, and again: the room a rim needs is taken only where it is needed
-  // (everywhere, 4 times as much mended 15 -> 6 triangles over ICT's 20
-  // heads, and widened the gap where nothing needed it).
-  most_gap = std::max(most_gap, eyelid_gap(before, lid));
-  for (int step = 0;; ++step) {
-    const Points last = x;
-    untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, rounds});
-    if (step > 0 && eyelid_gap(x, lid) > most_gap) {  // (that room opened the eye: back to the last)
-      x = last;
-      break;
-    }
-    if (step == kGiveSteps) break;
-    bool widened = false;
-    for (const Eigen::Vector3i& t : tris) {
-      auto normal = [&](const Points& p) {
-        const Vec3 a = p.row(t[0]).transpose();
-        return Vec3((p.row(t[1]).transpose() - a).cross(p.row(t[2]).transpose() - a));
-      };
-      if (normal(mesh.vertices).dot(normal(x)) > 0) continue;
-      for (int k = 0; k < 3; ++k)
-        if (const auto it = give.find(t[k]); it != give.end()) it->second *= 2, widened = true;
-    }
-    if (!widened) break;
-  }
-  // Skin beyond the lid that moved joins it, with its copies.
+  return room;
+}
+
+// The lid's motions made to take every vertex from rest to `x` where `x`
+// differs from `before` (the lid closed as it was); skin beyond the lid
+// that moved joins it, with its copies.
+void adopt_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const Points& before, const Points& x) {
   std::vector<char> on_lid(static_cast<size_t>(topo.vertex_count()), 0);
   for (int v : lid.vertices) on_lid[v] = 1;
   for (int v = 0; v < topo.vertex_count(); ++v)
@@ -664,6 +606,72 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
                                                          x.row(v).transpose() - lid.centre))
         values.at[v] = *m;
   values.store(lid, topo, [](int) { return -1.0; });
+}
+
+// What still turns over after `untangle`, mended in the closed lid by
+// moving corners the least that turns each such triangle back
+// (`untangle_triangles`): every skin corner of the lid's triangles, the
+// skin just beyond the lid too (at the eye's corners the rims' ends keep
+// still, and the triangles between them and the closing rims turn over
+// unless the skin round them gives). Under the same limits: nothing nearer
+// the centre than `lid_limit`, nor than it was, and a rim vertex only off
+// the meeting line, within its room (rim_room), which doubles, up to
+// kGiveSteps times, where triangles are still turned over, as long as the
+// rims stay within `most_gap` (or what they were). The Laplacian pass
+// mends most; this one those it cannot: triangles lying flat on the
+// meeting line with all their corners on the rims, and those at the
+// corners.
+void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                     double lid_limit, int rounds, double most_gap) {
+  if (rounds <= 0 || lid.vertices.empty()) return;
+  Points x = mesh.vertices;
+  blink(x, lid, 1.0);
+  const Points before = x;
+  std::vector<char> movable(static_cast<size_t>(topo.vertex_count()), 0);
+  for (Eigen::Index t : lid_triangles(lid, mesh)) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    for (int k = 0; k < 3; ++k) movable[c[k]] = skin[c[k]];
+  }
+  // (and every triangle those corners have: moving skin beyond the lid must not turn its other triangles over)
+  std::vector<Eigen::Vector3i> tris;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    if (c[0] != c[1] && c[1] != c[2] && c[0] != c[2] && (movable[c[0]] || movable[c[1]] || movable[c[2]]))
+      tris.push_back(c);
+  }
+  std::unordered_map<int, double> room = rim_room(lid, before);
+  auto constrain = [&](int v, const Vec3& p) {
+    const Vec3 d0 = mesh.vertices.row(v).transpose() - lid.centre;
+    Vec3 d1 = p - lid.centre;
+    if (const auto it = room.find(v); it != room.end()) {
+      // Off the meeting line, not along it: where the rims run steeply (at
+      // the corners) a slide of a few thousandths of R opens a gap to the
+      // other rim of a third of a per cent of the IOD.
+      const Vec3 met = before.row(v).transpose() - lid.centre;
+      Vec3 off = d1 - met;
+      off -= off.dot(lid.axis) * lid.axis;
+      d1 = met + (off.norm() > it->second ? Vec3(off * (it->second / off.norm())) : off);
+    }
+    return Vec3(lid.centre + kept_out(lid, d1, std::min(d0.norm(), lid_limit)));
+  };
+  // (room everywhere, 4 times as much, mended 15 -> 6 triangles over ICT's
+  // 20 heads, and opened gaps where nothing needed it)
+  most_gap = std::max(most_gap, eyelid_gap(before, lid));
+  for (int step = 0;; ++step) {
+    const Points last = x;
+    untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, rounds});
+    if (step > 0 && eyelid_gap(x, lid) > most_gap) {  // (that room opened the eye: back to the last)
+      x = last;
+      break;
+    }
+    bool widened = false;
+    for (const Eigen::Vector3i& t : tris)
+      if (step < kGiveSteps && faces_back(mesh.vertices, x, t))
+        for (int k = 0; k < 3; ++k)
+          if (const auto it = room.find(t[k]); it != room.end()) it->second *= 2, widened = true;
+    if (!widened) break;
+  }
+  adopt_closed(lid, mesh, topo, before, x);
 }
 
 Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
