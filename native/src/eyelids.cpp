@@ -37,6 +37,11 @@ constexpr double kRimGive = 0.005;
 constexpr double kCornerGive = 0.03;
 // Each doubled this many times at most, where triangles are still turned over.
 constexpr int kGiveSteps = 4;
+// ... and may take lid skin to this share of the radius off the eyeball,
+// inside the clearance the blink keeps (EyelidOptions::lid_clearance): ICT
+// 7008's outer corner lies pressed onto the eyeball, and 3 triangles there
+// could not turn back without going nearer.
+constexpr double kMendClearance = 0.002;
 constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)
 
 // A vertex in the eye's chart: along the axis, the angle about it (0 straight
@@ -753,7 +758,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     return lid.centre + s * lid.axis + rho * (std::cos(theta) * f.front + std::sin(theta) * f.up);
   };
   untangle(lid, mesh, topo, on_rim, near, o.untangle_rounds, lid_limit, meeting_point);
-  untangle_closed(lid, mesh, topo, skin, lid_limit, o.mend_rounds, most_gap);
+  untangle_closed(lid, mesh, topo, skin, std::min(lid_limit, (1 + kMendClearance) * lid.radius), o.mend_rounds, most_gap);
   return lid;
 }
 
@@ -863,7 +868,7 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
     rig.right = mirrored_lid(mesh, topo, skin, lid_skin, rig.left, *mirror);
     rig.right.eyeball_parts = own.eyeball_parts;
     // (a mirror-image skin may still be triangulated otherwise on this side)
-    untangle_closed(rig.right, mesh, topo, skin, lid_limit(rig.right, o), o.mend_rounds, most_gap);
+    untangle_closed(rig.right, mesh, topo, skin, std::min(lid_limit(rig.right, o), (1 + kMendClearance) * rig.right.radius), o.mend_rounds, most_gap);
   } else {
     rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
                              l[Landmark::eye_outer_R].position, f, o, most_gap);
