@@ -15,8 +15,8 @@ namespace facerig {
 namespace {
 
 constexpr const char* kFitted = "eyeball part";
-// eyelid_gap leaves out this share of the opening at each corner, and the
-// turns ease in over it.
+// eyelid_gap leaves out this share of the opening at each corner (where
+// the rims already meet, round the caruncle and the outer canthus).
 constexpr double kGapTrim = 0.05;
 // The turns ease in over this share of the opening at each corner, within
 // the share eyelid_gap leaves out: where the rims' polylines cross into the
@@ -37,7 +37,7 @@ constexpr double kRimGive = 0.005;
 constexpr double kCornerGive = 0.03;
 // Each doubled this many times at most, where triangles are still turned over.
 constexpr int kGiveSteps = 4;
-// ... and may take lid skin to this share of the radius off the eyeball,
+// The mend may take lid skin to this share of the radius off the eyeball,
 // inside the clearance the blink keeps (EyelidOptions::lid_clearance): ICT
 // 7008's outer corner lies pressed onto the eyeball, and 3 triangles there
 // could not turn back without going nearer.
