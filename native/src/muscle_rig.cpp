@@ -52,10 +52,12 @@ void mirror_right_from_left(std::vector<LinearMuscle>& muscles, const ExactMirro
 // (ICT 7006's disgust: 4 triangles beside the nose wing turned over), the
 // zygomatic major and the risorius (the MediaPipe mask's "ee": 2 at the
 // rim by the jaw, with the jaw a little open). Each
-// such pair, on each side, is unfolded as one (unfold_fields). Only these:
-// unfolding every overlapping pair also eased muscles that pull against
-// each other (zygomatic major and orbicularis oris), and smiles lost half
-// their lift at the mouth corners.
+// such pair, on each side, is unfolded as one (unfold_fields). Only these,
+// named: unfolding every pair that overlaps, or every pair whose
+// displacements agree (a cosine over 0.5 or 0.7 where both reach), also
+// eased pairs whose sum at full strength no expression asks for, and
+// smiles failed on up to 11 of the 20 ICT heads checked (ICT 7106's corners
+// rose 0.3-0.5 % IOD instead of 8-9).
 constexpr std::pair<const char*, const char*> kSideBySide[] = {
     {"levator_labii_superioris", "levator_labii_alaeque_nasi"},
     {"zygomatic_major", "risorius"},
