@@ -81,6 +81,13 @@ std::pair<double, double> rims_span(const Points& x, const Eyelid& lid) {
   return {std::max(ulo, llo), std::min(uhi, lhi)};
 }
 
+// Whether s lies where eyelid_gap measures: in the rims' common span
+// (rims_span) less kGapTrim of it at each end.
+bool measured(double s, const std::pair<double, double>& span) {
+  const double trim = kGapTrim * (span.second - span.first);
+  return s > span.first + trim && s < span.second - trim;
+}
+
 // Per-part vertex lists.
 std::vector<std::vector<int>> vertices_by_part(const Topology& topo) {
   std::vector<std::vector<int>> out(static_cast<size_t>(topo.part_count));
@@ -577,8 +584,8 @@ void untangle(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::un
 // the rim lie beyond the span eyelid_gap measures (the rims do not close
 // fully there, and nothing measured leans on it), else kRimGive times it.
 std::unordered_map<int, double> rim_room(const Eyelid& lid, const Points& closed) {
-  const auto [lo, hi] = rims_span(closed, lid);
-  auto beyond = [&, lo = lo, hi = hi](double s) { return s <= lo + kGapTrim * (hi - lo) || s >= hi - kGapTrim * (hi - lo); };
+  const std::pair<double, double> span = rims_span(closed, lid);
+  auto beyond = [&](double s) { return !measured(s, span); };
   std::unordered_map<int, double> room;
   for (const std::vector<int>* r : {&lid.upper_rim, &lid.lower_rim}) {
     std::vector<std::pair<double, int>> along;
@@ -749,9 +756,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
   unfold(lid, mesh, topo, on_rim, near, o.unfold_rounds);
   // (the place at s where the rims meet, in the span where they close fully)
   auto meeting_point = [&](double s) -> std::optional<Vec3> {
-    if (s <= closes.first + kGapTrim * (closes.second - closes.first) ||
-        s >= closes.second - kGapTrim * (closes.second - closes.first))
-      return std::nullopt;
+    if (!measured(s, closes)) return std::nullopt;
     const auto [tu, ru] = rim_at(upper, s);
     const auto [tl, rl] = rim_at(lower, s);
     const double theta = tl + o.meet * (tu - tl), rho = rl + o.meet * (ru - rl);
@@ -900,12 +905,11 @@ double eyelid_gap(const Points& x, const Eyelid& lid) {
   const auto upper = ordered(lid.upper_rim), lower = ordered(lid.lower_rim);
   // Across the opening, corners left out: there the rims already meet (round
   // the caruncle they run up and down, and "across" has no meaning).
-  const auto [lo, hi] = rims_span(x, lid);
-  const double trim = kGapTrim * (hi - lo);
+  const std::pair<double, double> span = rims_span(x, lid);
   double gap = 0;
   for (const auto* rim : {&upper, &lower})
     for (const auto& [s, v] : *rim)
-      if (s > lo + trim && s < hi - trim) gap = std::max(gap, (rim_point(x, upper, s) - rim_point(x, lower, s)).norm());
+      if (measured(s, span)) gap = std::max(gap, (rim_point(x, upper, s) - rim_point(x, lower, s)).norm());
   return gap;
 }
 
