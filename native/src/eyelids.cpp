@@ -626,7 +626,8 @@ void adopt_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const Poi
 // skin just beyond the lid too (at the eye's corners the rims' ends keep
 // still, and the triangles between them and the closing rims turn over
 // unless the skin round them gives). Under the same limits: nothing nearer
-// the centre than `lid_limit`, nor than it was, and a rim vertex only off
+// the centre than the blink's limit (lid_limit, or kMendClearance off the
+// eyeball where that is nearer), nor than it was, and a rim vertex only off
 // the meeting line, within its room (rim_room), which doubles, up to
 // kGiveSteps times, where triangles are still turned over, as long as the
 // rims stay within `most_gap` (or what they were). The Laplacian pass
@@ -634,8 +635,9 @@ void adopt_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const Poi
 // meeting line with all their corners on the rims, and those at the
 // corners.
 void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                     double lid_limit, int rounds, double most_gap) {
-  if (rounds <= 0 || lid.vertices.empty()) return;
+                     const EyelidOptions& o, double most_gap) {
+  if (o.mend_rounds <= 0 || lid.vertices.empty()) return;
+  const double limit = std::min(lid_limit(lid, o), (1 + kMendClearance) * lid.radius);
   Points x = mesh.vertices;
   blink(x, lid, 1.0);
   const Points before = x;
@@ -664,21 +666,22 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
       off -= off.dot(lid.axis) * lid.axis;
       d1 = met + (off.norm() > it->second ? Vec3(off * (it->second / off.norm())) : off);
     }
-    return Vec3(lid.centre + kept_out(lid, d1, std::min(d0.norm(), lid_limit)));
+    return Vec3(lid.centre + kept_out(lid, d1, std::min(d0.norm(), limit)));
   };
   // (room everywhere, 4 times as much, mended 15 -> 6 triangles over ICT's
   // 20 heads, and opened gaps where nothing needed it)
   most_gap = std::max(most_gap, eyelid_gap(before, lid));
   for (int step = 0;; ++step) {
     const Points last = x;
-    untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, rounds});
+    untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
     if (step > 0 && eyelid_gap(x, lid) > most_gap) {  // (that room opened the eye: back to the last)
       x = last;
       break;
     }
+    if (step == kGiveSteps) break;
     bool widened = false;
     for (const Eigen::Vector3i& t : tris)
-      if (step < kGiveSteps && faces_back(mesh.vertices, x, t))
+      if (faces_back(mesh.vertices, x, t))
         for (int k = 0; k < 3; ++k)
           if (const auto it = room.find(t[k]); it != room.end()) it->second *= 2, widened = true;
     if (!widened) break;
@@ -763,7 +766,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     return lid.centre + s * lid.axis + rho * (std::cos(theta) * f.front + std::sin(theta) * f.up);
   };
   untangle(lid, mesh, topo, on_rim, near, o.untangle_rounds, lid_limit, meeting_point);
-  untangle_closed(lid, mesh, topo, skin, std::min(lid_limit, (1 + kMendClearance) * lid.radius), o.mend_rounds, most_gap);
+  untangle_closed(lid, mesh, topo, skin, o, most_gap);
   return lid;
 }
 
@@ -873,7 +876,7 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
     rig.right = mirrored_lid(mesh, topo, skin, lid_skin, rig.left, *mirror);
     rig.right.eyeball_parts = own.eyeball_parts;
     // (a mirror-image skin may still be triangulated otherwise on this side)
-    untangle_closed(rig.right, mesh, topo, skin, std::min(lid_limit(rig.right, o), (1 + kMendClearance) * rig.right.radius), o.mend_rounds, most_gap);
+    untangle_closed(rig.right, mesh, topo, skin, o, most_gap);
   } else {
     rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
                              l[Landmark::eye_outer_R].position, f, o, most_gap);
