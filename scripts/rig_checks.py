@@ -210,9 +210,12 @@ def far_vertices(h):
     root of the ear on the vertex's own side and not in front of it: the
     cheek and temple in front of the ear belong to the jaw and the frontalis,
     and an artist's jawOpen or browOuterUp moves them by 1-3 % IOD), or well
-    below the chin (the jaw's lower border lies about 0.3 W below the mouth)."""
+    below the chin: 0.7 W below the mouth corners. The jaw's lower border lies
+    about 0.3 W below the mouth, but the throat under it stretches when the
+    jaw opens: ICT's artist-made jawOpen moves it 5 % IOD at 0.45-0.5 W and
+    under 0.1 % only from 0.75 W."""
     q = h.local(h.rest)
-    chin = h.local(h.point("mouth_corner_L"))[1] - 0.45 * h.width
+    chin = h.local(h.point("mouth_corner_L"))[1] - 0.70 * h.width
     ears = {s: h.local(h.point("ear_root_" + s)) for s in "LR" if h.mark("ear_root_" + s)}
     if len(ears) < 2:
         return h.skin & ((q[:, 2] < -0.55 * h.width) | (np.abs(q[:, 0]) > 0.5 * h.width) | (q[:, 1] < chin))

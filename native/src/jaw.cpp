@@ -72,13 +72,19 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
   ahead_dir.normalize();
   // Nor is the throat below the mandible: its lower border runs from the
   // chin's underside back to the jaw's angles; the skin under it stretches
-  // over o.neck_band W.
+  // (neck_fade).
   const double mouth_width = (corner_l - corner_r).norm();
   const Vec3 chin_floor = mouth - kChinDrop * mouth_width * f.up;
   const Vec3 angle_floor = 0.5 * (jaw.hinge_L + jaw.hinge_R) - (kChinDrop + kAngleExtra) * mouth_width * f.up;
   Vec3 floor_normal = jaw.axis.cross(chin_floor - angle_floor).normalized();
   if (floor_normal.dot(f.up) < 0) floor_normal = -floor_normal;
-  const double neck_band = o.neck_band * w;
+  // The fade widens and sinks from the angles (t = 0) to the chin (t = 1).
+  const Vec3 angle_to_chin = chin_floor - angle_floor;
+  auto neck_fade = [&](const Vec3& p) {
+    const double t = smoothstep((p - angle_floor).dot(angle_to_chin) / angle_to_chin.squaredNorm());
+    const double fade_band = w * (o.neck_band + t * (o.throat_band - o.neck_band));
+    return smoothstep(0.5 + ((p - chin_floor).dot(floor_normal) + t * o.throat_drop * w) / fade_band);
+  };
   const Vec3 mid_hinge = 0.5 * (jaw.hinge_L + jaw.hinge_R);
   // Separate parts: a small one (a tooth) moves whole, with the jaw when
   // its centre lies under the cut (upper incisors reach below the lip line,
@@ -124,7 +130,7 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
       const double to_left = smoothstep(0.5 + (p - mid_hinge).dot(jaw.axis) / mouth_width);
       weight = ((1 - to_left) * ratio(jaw.hinge_R) + to_left * ratio(jaw.hinge_L)) * smoothstep(below / band) *
                smoothstep((p - on_cut).dot(ahead_dir) / (kBehindBand * w)) *
-               smoothstep(0.5 + (p - chin_floor).dot(floor_normal) / neck_band);
+               neck_fade(p);
     }
     if (weight > 0) {
       jaw.vertices.push_back(v);

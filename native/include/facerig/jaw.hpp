@@ -18,8 +18,21 @@ struct JawOptions {
   // stretch instead of tearing.
   double blend_band = 0.005;
   // Below the mandible's lower border the weight fades to nothing over this
-  // band (head widths): the throat stretches, the neck stays.
+  // band (head widths), centred on the border, at the jaw's angles: the
+  // skin there stretches, the neck behind them stays (ICT 7100's neck moved
+  // with anything wider).
   double neck_band = 0.20;
+  // Under the chin the band widens to throat_band, its middle sunk by
+  // throat_drop below the border (head widths), blending back to neck_band
+  // at the angles. There the turn drives the chin's underside into the
+  // throat: a band as narrow as at the angles turned skin over from about
+  // 25 degrees (266 triangles on 24 heads at 25, 857 at 30; now 5 and 44,
+  // most of those inside the mouth). ICT's artist-made jawOpen also moves
+  // the throat this far down: 5 % IOD at 0.45-0.5 W below the mouth, under
+  // 0.1 % only from 0.75 W. The band's top stays under the chin's front,
+  // which turns rigidly.
+  double throat_band = 0.45;
+  double throat_drop = 0.12;
 };
 
 struct JawRig {
