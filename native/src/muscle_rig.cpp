@@ -58,9 +58,19 @@ void mirror_right_from_left(std::vector<LinearMuscle>& muscles, const ExactMirro
 // eased pairs whose sum at full strength no expression asks for, and
 // smiles failed on up to 11 of the 20 ICT heads checked (ICT 7106's corners
 // rose 0.3-0.5 % IOD instead of 8-9).
-constexpr std::pair<const char*, const char*> kSideBySide[] = {
-    {"levator_labii_superioris", "levator_labii_alaeque_nasi"},
-    {"zygomatic_major", "risorius"},
+// The zygomatic major is held as it is (unfold_fields' `held`) and only the
+// risorius eased: easing both dug into the zygomatic's field at the mouth
+// corner (ICT 7301, 7305 and 7306: one corner rose 1.6-2.6 % IOD in a smile,
+// the other 7-8). The levators are eased both: holding either one left
+// disgust folds on 3 of 36 ICT heads.
+struct SideBySide {
+  const char* first;
+  const char* second;
+  size_t held;  // how many of the two, from the first, stay as they are
+};
+constexpr SideBySide kSideBySide[] = {
+    {"levator_labii_superioris", "levator_labii_alaeque_nasi", 0},
+    {"zygomatic_major", "risorius", 1},
 };
 
 void unfold_side_by_side(std::vector<MuscleField>& fields, const Mesh& mesh, const Topology& topo) {
@@ -69,11 +79,11 @@ void unfold_side_by_side(std::vector<MuscleField>& fields, const Mesh& mesh, con
       if (f.name == name) return &f;
     return nullptr;
   };
-  for (const auto& [a, b] : kSideBySide)
+  for (const SideBySide& pair : kSideBySide)
     for (const char* side : {"_L", "_R"}) {
-      MuscleField* fa = named(std::string(a) + side);
-      MuscleField* fb = named(std::string(b) + side);
-      if (fa && fb) unfold_fields({fa, fb}, mesh, topo, kUnfoldRounds);
+      MuscleField* fa = named(std::string(pair.first) + side);
+      MuscleField* fb = named(std::string(pair.second) + side);
+      if (fa && fb) unfold_fields({fa, fb}, mesh, topo, kUnfoldRounds, pair.held);
     }
 }
 

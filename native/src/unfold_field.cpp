@@ -15,7 +15,8 @@ constexpr double kDamping = 0.8;
 
 }  // namespace
 
-int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds) {
+int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds,
+                  size_t held) {
   // Displacements by representative (copies of one position share them),
   // in slots: slot[r] is r's place in reps, -1 off every field; own[m][s]
   // is field m's displacement there (zero where m does not reach: `reaches`).
@@ -68,6 +69,13 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, con
     return out;
   };
   std::vector<int> folds = folded();
+  // The fewest folds seen, and the fields then. Easing one fold can fold
+  // triangles elsewhere, and chasing those can leave more than there were:
+  // on ICT 7301 zygomatic major with risorius folded 1 cheek triangle;
+  // chased, they ended up damped to a quarter at the mouth corner, and
+  // still folded 3 triangles there.
+  size_t fewest = folds.size();
+  std::vector<std::vector<Vec3>> fewest_own = own;
   // Evened out first; damped (with the ring round each corner, so the dip
   // has no step at its edge) only where that leaves folds. Each field is
   // eased on its own vertices only, with its own neighbours' values: easing
@@ -94,8 +102,9 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, con
       next_slot.push_back(s);
       for (size_t m = 0; m < k_fields; ++m) {
         const Vec3& d = own[m][static_cast<size_t>(s)];
-        next_value.push_back(reaches[m][static_cast<size_t>(s)] ? Vec3(damp * 0.5 * (d + (count ? Vec3(sum[m] / count) : d)))
-                                                                : d);
+        next_value.push_back(m >= held && reaches[m][static_cast<size_t>(s)]
+                                 ? Vec3(damp * 0.5 * (d + (count ? Vec3(sum[m] / count) : d)))
+                                 : d);
       }
     };
     for (int t : folds)
@@ -110,11 +119,15 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, con
       for (size_t m = 0; m < k_fields; ++m) total[s] += own[m][s] = next_value[i * k_fields + m];
     }
     folds = folded();
+    if (folds.size() < fewest) {
+      fewest = folds.size();
+      fewest_own = own;
+    }
   }
   for (size_t m = 0; m < k_fields; ++m)
     for (size_t i = 0; i < fields[m]->vertices.size(); ++i)
-      fields[m]->displacement[i] = own[m][static_cast<size_t>(slot[topo.representative[fields[m]->vertices[i]]])];
-  return static_cast<int>(folds.size());
+      fields[m]->displacement[i] = fewest_own[m][static_cast<size_t>(slot[topo.representative[fields[m]->vertices[i]]])];
+  return static_cast<int>(fewest);
 }
 
 int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int rounds) {

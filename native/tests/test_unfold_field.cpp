@@ -2,6 +2,8 @@
 // until none does, and nothing it did not reach starts to move.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "facerig/unfold_field.hpp"
 #include "test_meshes.hpp"
 
@@ -112,6 +114,39 @@ TEST(UnfoldField, MendsTwoFieldsThatFoldOnlyTogether) {
   EXPECT_EQ(folds(grid, b), 0);
   EXPECT_EQ(a.vertices, reached_a);  // neither spreads
   EXPECT_EQ(b.vertices, reached_b);
+}
+
+TEST(UnfoldField, EasesOnlyTheFieldsNotHeld) {
+  // As above, with the first field held: the second alone gives way.
+  const Mesh grid = flat_grid(21, 1.0);
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField a = field_on(grid, 0.5, [](const Vec3& p) { return Vec3(-0.7 * p.x(), 0, 0); });
+  MuscleField b = field_on(grid, 0.6, [](const Vec3& p) { return Vec3(-0.7 * p.x(), 0, 0); });
+  const MuscleField a_before = a, b_before = b;
+  EXPECT_EQ(unfold_fields({&a, &b}, grid, topo, 30, 1), 0);
+  EXPECT_EQ(folds(grid, {&a, &b}), 0);
+  EXPECT_EQ(a.displacement, a_before.displacement);
+  EXPECT_NE(b.displacement, b_before.displacement);
+}
+
+TEST(UnfoldField, NeverLeavesMoreFoldsThanItFound) {
+  // Scrambled fields, given too few rounds to mend them: easing can fold
+  // triangles beside the ones it eases, but what comes back folds no more
+  // than what went in, and the count returned is what it folds.
+  const Mesh grid = flat_grid(21, 1.0);
+  const Topology topo = build_topology(grid, 1e-9);
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> jitter(-0.1, 0.1);
+    MuscleField f = field_on(grid, 0.8, [&](const Vec3&) { return Vec3(jitter(random), jitter(random), 0); });
+    const int before = folds(grid, f);
+    for (int rounds : {1, 2, 3}) {
+      MuscleField g = f;
+      const int left = unfold_field(g, grid, topo, rounds);
+      EXPECT_LE(left, before) << seed << " " << rounds;
+      EXPECT_EQ(left, folds(grid, g)) << seed << " " << rounds;
+    }
+  }
 }
 
 }  // namespace

@@ -32,7 +32,17 @@ int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int
 // The same for muscles contracting together: where their summed fields
 // would turn a triangle over, each is eased there as above, on its own
 // vertices (none spreads, and easing being linear, their sum is eased
-// alike). Returns how many triangles the sum still turns over.
-int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds);
+// alike), except the first `held`, which stay as they are.
+// Returns how many triangles the sum still turns over: the fewest of any
+// round, whose fields it keeps.
+//
+// Why `held`: easing a fold that the pair makes can fold triangles beside
+// it, and chasing those dug into the stronger muscle's field where it
+// mattered (ICT 7306: zygomatic major with risorius folded 7 cheek
+// triangles; mended, the mouth corner rose 2.5 % IOD in a smile instead of
+// 8.6). A field unfolded on its own, held, and the others eased to nothing
+// where they must, leaves no fold of the pair's.
+int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds,
+                  size_t held = 0);
 
 }  // namespace facerig
