@@ -18,6 +18,9 @@ constexpr const char* kFitted = "eyeball part";
 // eyelid_gap leaves out this share of the opening at each corner (where
 // the rims already meet, round the caruncle and the outer canthus).
 constexpr double kGapTrim = 0.05;
+// find_rims tries up to this many vertices in from each end of the opening
+// as its corners, where the ends themselves split it badly.
+constexpr int kEndTries = 8;
 // The turns ease in over this share of the opening at each corner, within
 // the share eyelid_gap leaves out: where the rims' polylines cross into the
 // eased part, the vertex beyond is then closed too (eased over all of
@@ -305,14 +308,6 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
   for (int v = 0; v < n; ++v)
     if (on_rim[v] && ++size[root(v)] > (best < 0 ? 0 : size[best])) best = root(v);
   if (best < 0 || size[best] < 4) return false;
-  // Split at the opening's own corners (its ends along the axis), not the
-  // landmarks': a corner landmark a little off would cut through a rim.
-  int first = -1, last = -1;
-  for (int v = 0; v < n; ++v) {
-    if (!on_rim[v] || root(v) != best) continue;
-    if (first < 0 || at[v].s < at[first].s) first = v;
-    if (last < 0 || at[v].s > at[last].s) last = v;
-  }
   // Round a loop the two ways from one end to the other are the rims, the
   // higher one the upper (an opening whose outer corner droops below the
   // inner one is no problem); what lies on neither way (a spur) goes by the
@@ -325,9 +320,32 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
   for (const auto& [v, around] : next)
     if (around.size() == 1) ends.push_back(v);
   if (ends.size() == 2) next[ends[0]].push_back(ends[1]), next[ends[1]].push_back(ends[0]);
-  const std::vector<int> one = shortest_path(next, first, last, {});
-  std::vector<int> other;
-  if (one.size() > 2) other = shortest_path(next, first, last, {one.begin() + 1, one.end() - 1});
+  // Split at the opening's own corners (its ends along the axis), not the
+  // landmarks': a corner landmark a little off would cut through a rim.
+  std::vector<int> along;
+  for (int v = 0; v < n; ++v)
+    if (on_rim[v] && root(v) == best) along.push_back(v);
+  std::sort(along.begin(), along.end(), [&](int a, int b) { return at[a].s < at[b].s || (at[a].s == at[b].s && a < b); });
+  int first = along.front(), last = along.back();
+  std::vector<int> one, other;
+  auto ways = [&](int from, int to) {
+    one = shortest_path(next, from, to, {});
+    other = one.size() > 2 ? shortest_path(next, from, to, {one.begin() + 1, one.end() - 1}) : std::vector<int>{};
+  };
+  ways(first, last);
+  // The end farthest along may lie on a small loop hanging off the corner,
+  // which only one way reaches (ICT 7408's right outer corner: the lower
+  // rim's outer third was taken for the upper's, and that eye closed to
+  // 4.7 % IOD). Then the next vertices in from the ends are tried, nearest
+  // first, for a pair two separate ways join.
+  for (int tried = 1; tried <= 2 * kEndTries && other.empty(); ++tried)
+    for (int i = std::max(0, tried - kEndTries); i <= std::min(tried, kEndTries) && other.empty(); ++i) {
+      const size_t j = static_cast<size_t>(tried - i);
+      if (static_cast<size_t>(i) + j + 2 > along.size()) continue;
+      ways(along[static_cast<size_t>(i)], along[along.size() - 1 - j]);
+      if (!other.empty()) first = along[static_cast<size_t>(i)], last = along[along.size() - 1 - j];
+    }
+  if (other.empty()) ways(first, last);
   std::unordered_map<int, int> way;  // 1: on the higher way, -1: on the lower
   if (!other.empty()) {
     auto mean_theta = [&](const std::vector<int>& p) {

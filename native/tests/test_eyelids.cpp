@@ -21,7 +21,9 @@ struct Eye {
 // Lid skin: a sphere of radius 1.25 about the eye's centre with the triangles
 // in an almond in front cut out (|x| < 0.8, |y| < 0.35 (1 - (x/0.8)^2) on the
 // unit sphere of directions) unless `closed`; eyeball: radius 1, same centre.
-Eye eye(bool closed = false) {
+// With a `notch` (a radius of directions), a small hole is cut beyond the
+// outer corner too, below the corner line, touching the opening.
+Eye eye(bool closed = false, double notch = 0, const Eigen::Vector2d& notch_at = {0.86, -0.05}) {
   Eye e;
   const Mesh shell = icosphere(1.25, 4);
   std::vector<Vec3> v;
@@ -32,6 +34,7 @@ Eye eye(bool closed = false) {
     const Vec3 d = ((v[c[0]] + v[c[1]] + v[c[2]]) / 3).normalized();
     const double x = d.x() / 0.8;
     if (!closed && d.z() > 0 && std::abs(x) < 1 && std::abs(d.y()) < 0.35 * (1 - x * x)) continue;
+    if (notch > 0 && d.z() > 0 && (Eigen::Vector2d(d.x(), d.y()) - notch_at).norm() < notch) continue;
     t.push_back(c);
   }
   const Mesh lids = make_mesh(v, t);
@@ -144,6 +147,19 @@ TEST(Eyelids, UntanglingMendsFoldsWhereTheRimsZigzag) {
   blink(closed, lid, 1.0);
   EXPECT_LT(eyelid_gap(closed, lid), 0.02);
   for (int v : lid.vertices) EXPECT_GE(closed.row(v).norm(), 1.0) << v;
+}
+
+TEST(Eyelids, ASmallHoleBeyondACornerDoesNotSplitTheRimsThere) {
+  // The hole's edge joins the opening's at the outer corner and reaches
+  // farther along the axis than the opening: split at the farthest vertex,
+  // the lower rim's outer part went to the upper (ICT 7408's right eye
+  // stayed open 4.7 % IOD).
+  const Eye e = eye(false, 0.04, {0.83, -0.05});
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  for (int v : lid.upper_rim) EXPECT_GT(e.mesh.vertices(v, 1), -0.05) << v;
+  Points closed = e.mesh.vertices;
+  blink(closed, lid, 1.0);
+  EXPECT_LT(eyelid_gap(closed, lid), 0.012);  // 0.009 without the hole; 0.018 split there
 }
 
 TEST(Eyelids, ABlinkSlidesAlongTheAxisInProportion) {
