@@ -42,6 +42,22 @@ class SharedHeadTest(unittest.TestCase):
                 self.assertIsNotNone(e, name)
                 self.assertLess(e, EAR_TOLERANCE, "%s %s" % (obj_path, name))
 
+    def test_lips_as_far_forward_as_the_nose(self):
+        # ICT 7514's lips stand as far forward as its nose: the frame's front
+        # was found 22 degrees down, the nose tip on the lips (54 % IOD off)
+        # and every landmark with it (20 % IOD on average).
+        for obj_path, ref_path in helpers.ict_textured_heads((7514,)):
+            head = helpers.import_obj(obj_path)
+            found = helpers.world_landmarks(api.detect_landmarks(head), head)
+            errors = helpers.landmark_errors(found, helpers.reference_points(ref_path),
+                                             ("nose_tip", "eye_outer_L", "eye_outer_R", "mouth_corner_L",
+                                              "mouth_corner_R"))
+            helpers.print_errors(obj_path, errors)
+            self.assertLess(errors["nose_tip"], NOSE_TOLERANCE)
+            for name, e in errors.items():
+                self.assertIsNotNone(e, name)
+                self.assertLess(e, EAR_TOLERANCE, name)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -14,6 +14,10 @@ namespace facerig {
 namespace {
 
 constexpr double kMinNoseProminence = 0.05;
+constexpr double kPeakShare = 0.5;
+// Tips of protrusion peaks this far apart (x the samples' rms radius) are
+// different features, not one nose seen two ways.
+constexpr double kOtherFeature = 0.15;
 
 Vec3 row(const Mesh& m, int v) { return m.vertices.row(v).transpose(); }
 
@@ -72,6 +76,42 @@ Protrusion protrusion(const std::vector<Vec3>& midline, const SpatialGrid& grid,
   }
   best.score = least;
   return best;
+}
+
+// The directions in the plane of a and b along which something stands out
+// most: each a local best of protrusion every 10 degrees, then refined every
+// 2.5 degrees around it; ordered by their score at 10 degrees, the best
+// first. Only peaks within kPeakShare of the best at 10 degrees are kept
+// (2.5 degrees gain a tenth or two at most).
+struct Peak {
+  Vec3 d;
+  Protrusion p;
+  double coarse;  // the score at 10 degrees
+};
+std::vector<Peak> protrusion_peaks(const std::vector<Vec3>& midline, const SpatialGrid& grid, const Vec3& a,
+                                   const Vec3& b, double rms) {
+  constexpr int kCoarse = 36;
+  auto along = [&](double t) { return Vec3(std::cos(t) * a + std::sin(t) * b); };
+  std::vector<Protrusion> coarse;
+  for (int k = 0; k < kCoarse; ++k) coarse.push_back(protrusion(midline, grid, along(2 * M_PI * k / kCoarse), rms));
+  double top = 0;
+  for (const Protrusion& p : coarse) top = std::max(top, p.score);
+  std::vector<Peak> peaks;
+  for (int k = 0; k < kCoarse; ++k) {
+    const double score = coarse[static_cast<size_t>(k)].score;
+    if (score <= 0 || score < kPeakShare * top || score < coarse[static_cast<size_t>((k + kCoarse - 1) % kCoarse)].score ||
+        score <= coarse[static_cast<size_t>((k + 1) % kCoarse)].score)
+      continue;
+    Peak peak{along(2 * M_PI * k / kCoarse), coarse[static_cast<size_t>(k)], score};
+    for (int j = -3; j <= 3; ++j) {
+      const Vec3 d = along(2 * M_PI * k / kCoarse + j * M_PI / 72);
+      const Protrusion p = j ? protrusion(midline, grid, d, rms) : peak.p;
+      if (p.score > peak.p.score) peak = {d, p, score};
+    }
+    peaks.push_back(peak);
+  }
+  std::stable_sort(peaks.begin(), peaks.end(), [](const Peak& x, const Peak& y) { return x.coarse > y.coarse; });
+  return peaks;
 }
 
 // Surface width in a thin slab at height h (in the up direction) from the
@@ -236,18 +276,22 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     std::vector<Vec3> midline;
     for (const Vec3& p : pts)
       if (std::abs((p - plane.point).dot(plane.normal)) <= 0.1 * rms) midline.push_back(p);
-    // Every 10 degrees, then every 2.5 degrees around the best.
+    // The best at 10 degrees, refined; or another feature (its tip apart)
+    // that refined stands out more: ICT 7514's lips stand as far forward as
+    // its nose, and seen 20 degrees below the nose's own direction they
+    // out-scored the nose seen 10 degrees off its (0.114 against 0.100;
+    // refined, the nose scores 0.117). The front came out 22 degrees down
+    // and the nose tip on the lips. (Twin peaks on one nose keep the first:
+    // taking the better one turned some fronts by 1-2 degrees.)
+    const std::vector<Peak> peaks = protrusion_peaks(midline, near_tip, a, b, rms);
     Protrusion best;
-    double best_t = 0;
-    auto consider = [&](double t) {
-      const Vec3 d = std::cos(t) * a + std::sin(t) * b;
-      const Protrusion p = protrusion(midline, near_tip, d, rms);
-      if (p.score > best.score) { best = p; best_t = t; f.front = d; }
-    };
-    for (int k = 0; k < 36; ++k) consider(2 * M_PI * k / 36);
-    const double coarse_t = best_t;
-    for (int k = -3; k <= 3; ++k)
-      if (k != 0) consider(coarse_t + k * M_PI / 72);
+    if (!peaks.empty()) {
+      const Peak* chosen = &peaks.front();
+      for (const Peak& p : peaks)
+        if (p.p.score > chosen->p.score && (p.p.tip - peaks.front().p.tip).norm() > kOtherFeature * rms) chosen = &p;
+      best = chosen->p;
+      f.front = chosen->d;
+    }
     f.nose_prominence = best.score / rms;
     // A real nose stands out by 0.1-0.2 of the head's radius; a ball or a
     // smooth blob by a few hundredths at most.
