@@ -20,21 +20,8 @@ import rig_checks  # noqa: E402
 # Checks a head does not meet yet, each with the bound it must still keep
 # (so a regression fails) and why. Everything else must pass outright.
 KNOWN_SHORTFALLS = {
-    # Two sliver triangles at the fixture's right lower lid margin turn over
-    # in a blink.
-    ("sample_head.obj", "no_flip"): (4, "triangles folded over blink and blink_R"),
-    # Each muscle's field is unfolded on its own (unfold_field), but two
-    # can still fold a triangle together: on MediaPipe's coarse mask two at
-    # the mouth's sides in viseme I (jaw, risorius and zygomatic together).
-    ("canonical_face_model.obj", "no_flip"): (2, "triangles folded in viseme_I"),
-    # Random ICT identities still fold in a blink where a rim runs behind
-    # the lid or zigzags (56, 117, 22 and 89 triangles over all presets,
-    # after untangling), and disgust folds 0-1 where levator labii and its
-    # alaeque nasi part overlap. (ICT's neutral head folds none.)
-    ("ict_7000_0.obj", "no_flip"): (70, "triangles folded over all presets"),
-    ("ict_7002_0.obj", "no_flip"): (140, "triangles folded over all presets"),
-    ("ict_7003_0.obj", "no_flip"): (30, "triangles folded over all presets"),
-    ("ict_7008_0.obj", "no_flip"): (110, "triangles folded over all presets"),
+    # One triangle turns over in viseme U (lips pushed forward).
+    ("ict_7514_0.obj", "no_flip"): (1, "triangle folded in viseme_U"),
 }
 
 
@@ -126,6 +113,15 @@ class SharedHeadsRigTest(unittest.TestCase):
         # eyeball, where the lids' rims once ran round behind the lids (blink
         # gaps of 1-14 % IOD).
         for obj, _ in helpers.ict_textured_heads((7000, 7002, 7003, 7008)):
+            check_head(self, obj)
+
+    def test_identities_that_broke_session_12s_rig_pass(self):
+        # 7306: a smile raised one mouth corner 2.5 % IOD (zygomatic major
+        # eased with risorius); 7408: a small hole by the right eye's outer
+        # corner split its rims wrongly (open 4.7 % IOD); 7514: lips as far
+        # forward as the nose, so the frame looked 22 degrees down; 7614:
+        # the right eye stayed open 1.5 % IOD at the inner corner.
+        for obj, _ in helpers.ict_textured_heads((7306, 7408, 7514, 7614)):
             check_head(self, obj)
 
     def test_scan_passes(self):

@@ -91,6 +91,20 @@ bool measured(double s, const std::pair<double, double>& span) {
   return s > span.first + trim && s < span.second - trim;
 }
 
+// Rim vertices outside where eyelid_gap measures whose neighbour along the
+// rim lies inside: the rim's polyline between the two is measured in part.
+std::unordered_set<int> bridging_rim_vertices(const Points& x, const Eyelid& lid, const std::pair<double, double>& span) {
+  std::unordered_set<int> out;
+  for (const std::vector<int>* rim : {&lid.upper_rim, &lid.lower_rim})
+    for (size_t i = 0; i + 1 < rim->size(); ++i) {
+      const int a = (*rim)[i], b = (*rim)[i + 1];
+      const bool in_a = measured((x.row(a).transpose() - lid.centre).dot(lid.axis), span),
+                 in_b = measured((x.row(b).transpose() - lid.centre).dot(lid.axis), span);
+      if (in_a != in_b) out.insert(in_a ? b : a);
+    }
+  return out;
+}
+
 // Per-part vertex lists.
 std::vector<std::vector<int>> vertices_by_part(const Topology& topo) {
   std::vector<std::vector<int>> out(static_cast<size_t>(topo.part_count));
@@ -724,6 +738,11 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
   const double lid_limit = facerig::lid_limit(lid, o);
   std::unordered_set<int> on_rim(lid.upper_rim.begin(), lid.upper_rim.end());
   on_rim.insert(lid.lower_rim.begin(), lid.lower_rim.end());
+  // Those close fully, eased in or not: ICT 7614's right upper rim ran from
+  // a vertex near the inner corner, eased to a seventh of its turn, to one
+  // well inside, and the polyline between them left the eye open 1.5 % IOD
+  // where eyelid_gap begins.
+  const std::unordered_set<int> bridging = bridging_rim_vertices(mesh.vertices, lid, closes);
   const double e = o.squeeze;
   for (int v = 0; v < topo.vertex_count(); ++v) {
     if (!skin[v]) continue;
@@ -759,7 +778,8 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     // cent at each corner (kEaseIn, within those eyelid_gap leaves out), where
     // it closes over a short way and would fold.
     const double ends = std::min(c.s - closes.first, closes.second - c.s) / (kEaseIn * (closes.second - closes.first));
-    const double reach = fade((c.r / lid.radius - o.inner_reach) / (o.outer_reach - o.inner_reach)) * (1 - fade(ends));
+    const double eased = bridging.count(topo.representative[v]) ? 1.0 : 1 - fade(ends);
+    const double reach = fade((c.r / lid.radius - o.inner_reach) / (o.outer_reach - o.inner_reach)) * eased;
     turn *= reach;
     // Matching the rims' distances never takes skin into the eyeball: none
     // goes nearer than the lid surface's own limit, nor nearer at all from inside it.
