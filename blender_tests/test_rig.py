@@ -120,8 +120,9 @@ class SharedHeadsRigTest(unittest.TestCase):
         # eased with risorius); 7408: a small hole by the right eye's outer
         # corner split its rims wrongly (open 4.7 % IOD); 7514: lips as far
         # forward as the nose, so the frame looked 22 degrees down; 7614:
-        # the right eye stayed open 1.5 % IOD at the inner corner.
-        for obj, _ in helpers.ict_textured_heads((7306, 7408, 7514, 7614)):
+        # the right eye stayed open 1.5 % IOD at the inner corner; 7503: its
+        # right eye 1.22 % IOD where the meeting line bends round the caruncle.
+        for obj, _ in helpers.ict_textured_heads((7306, 7408, 7503, 7514, 7614)):
             check_head(self, obj)
 
     def test_scan_passes(self):

@@ -21,6 +21,15 @@ constexpr double kGapTrim = 0.05;
 // find_rims tries up to this many vertices in from each end of the opening
 // as its corners, where the ends themselves split it badly.
 constexpr int kEndTries = 8;
+// Rim vertices meet the meeting line averaged over this share of the
+// eyeball's radius either side along the axis. Where the rims' angles jump
+// within a few vertices (round the caruncle) the line bends sharply, and
+// each rim's polyline, between its own vertices, cut the bend its own way:
+// ICT 7500, 7503, 7607 and 7618 kept gaps of 1.03-1.35 % IOD there, and on
+// 7700-7723, which were not looked at while choosing it, blink failures
+// went from 4 eyes to 1. A third less or more folded or opened other eyes
+// (7414, 7306 and 7206; 7208).
+constexpr double kMeetSmoothing = 0.015;
 // The turns ease in over this share of the opening at each corner, within
 // the share eyelid_gap leaves out: where the rims' polylines cross into the
 // eased part, the vertex beyond is then closed too (eased over all of
@@ -210,6 +219,24 @@ std::vector<int> shortest_path(const std::unordered_map<int, std::vector<int>>& 
   while (path.back() != from) path.push_back(came[path.back()]);
   std::reverse(path.begin(), path.end());
   return path;
+}
+
+// Where the rims meet at s, in angle: `share` of the way up from the lower
+// rim to the upper, averaged over s +- half (5 samples kept within lo..hi);
+// nothing where the rims are closed over the whole window.
+std::optional<double> meeting_angle(const std::vector<RimNode>& upper, const std::vector<RimNode>& lower, double s,
+                                    double share, double half, double lo, double hi) {
+  double sum = 0;
+  int count = 0;
+  for (int k = -2; k <= 2; ++k) {
+    const double at = std::clamp(s + 0.5 * k * half, lo, hi);
+    const double tu = rim_at(upper, at).first, tl = rim_at(lower, at).first;
+    if (tu <= tl) continue;
+    sum += tl + share * (tu - tl);
+    ++count;
+  }
+  if (!count) return std::nullopt;
+  return sum / count;
 }
 
 bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid);
@@ -759,7 +786,7 @@ Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<ch
     const double meet = tl + o.meet * opening, r_meet = rl + o.meet * (ru - rl);
     double turn, lift;
     if (on_rim.count(topo.representative[v])) {  // a rim vertex (and its copies) meets the other rim exactly, wherever its own zigzag puts it
-      turn = meet - c.theta;
+      turn = meeting_angle(upper, lower, c.s, o.meet, kMeetSmoothing * lid.radius, s_lo, s_hi).value_or(meet) - c.theta;
       lift = r_meet - c.rho;
     } else if (c.theta >= tu) {
       const double w = fade((c.theta - tu) / o.upper_span);
