@@ -75,6 +75,14 @@ double fade(double t) {
   return 0.5 * (1 + std::cos(M_PI * t));
 }
 
+// A rim's vertices with their places along the axis at x, in that order.
+std::vector<std::pair<double, int>> along_axis(const Points& x, const std::vector<int>& rim, const Eyelid& lid) {
+  std::vector<std::pair<double, int>> out;
+  for (int v : rim) out.emplace_back((x.row(v).transpose() - lid.centre).dot(lid.axis), v);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 // Where along the axis both rims run (from the later start to the earlier
 // end of the two, over their vertices at x): the span a blink closes and
 // eyelid_gap measures. The rims' ends keep their place along the axis (only
@@ -104,13 +112,13 @@ bool measured(double s, const std::pair<double, double>& span) {
 // rim lies inside: the rim's polyline between the two is measured in part.
 std::unordered_set<int> bridging_rim_vertices(const Points& x, const Eyelid& lid, const std::pair<double, double>& span) {
   std::unordered_set<int> out;
-  for (const std::vector<int>* rim : {&lid.upper_rim, &lid.lower_rim})
-    for (size_t i = 0; i + 1 < rim->size(); ++i) {
-      const int a = (*rim)[i], b = (*rim)[i + 1];
-      const bool in_a = measured((x.row(a).transpose() - lid.centre).dot(lid.axis), span),
-                 in_b = measured((x.row(b).transpose() - lid.centre).dot(lid.axis), span);
-      if (in_a != in_b) out.insert(in_a ? b : a);
+  for (const std::vector<int>* rim : {&lid.upper_rim, &lid.lower_rim}) {
+    const auto ordered = along_axis(x, *rim, lid);
+    for (size_t i = 0; i + 1 < ordered.size(); ++i) {
+      const bool in_a = measured(ordered[i].first, span), in_b = measured(ordered[i + 1].first, span);
+      if (in_a != in_b) out.insert(in_a ? ordered[i + 1].second : ordered[i].second);
     }
+  }
   return out;
 }
 
@@ -367,26 +375,26 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
   for (int v = 0; v < n; ++v)
     if (on_rim[v] && root(v) == best) along.push_back(v);
   std::sort(along.begin(), along.end(), [&](int a, int b) { return at[a].s < at[b].s || (at[a].s == at[b].s && a < b); });
-  int first = along.front(), last = along.back();
-  std::vector<int> one, other;
-  auto ways = [&](int from, int to) {
-    one = shortest_path(next, from, to, {});
-    other = one.size() > 2 ? shortest_path(next, from, to, {one.begin() + 1, one.end() - 1}) : std::vector<int>{};
-  };
-  ways(first, last);
   // The end farthest along may lie on a small loop hanging off the corner,
   // which only one way reaches (ICT 7408's right outer corner: the lower
   // rim's outer third was taken for the upper's, and that eye closed to
-  // 4.7 % IOD). Then the next vertices in from the ends are tried, nearest
-  // first, for a pair two separate ways join.
-  for (int tried = 1; tried <= 2 * kEndTries && other.empty(); ++tried)
+  // 4.7 % IOD). So pairs of vertices in from the ends are tried, nearest
+  // first, for one that two separate ways join; failing that, the ends.
+  int first = along.front(), last = along.back();
+  std::vector<int> one, other;
+  for (int tried = 0; tried <= 2 * kEndTries && other.empty(); ++tried)
     for (int i = std::max(0, tried - kEndTries); i <= std::min(tried, kEndTries) && other.empty(); ++i) {
       const size_t j = static_cast<size_t>(tried - i);
       if (static_cast<size_t>(i) + j + 2 > along.size()) continue;
-      ways(along[static_cast<size_t>(i)], along[along.size() - 1 - j]);
-      if (!other.empty()) first = along[static_cast<size_t>(i)], last = along[along.size() - 1 - j];
+      const int from = along[static_cast<size_t>(i)], to = along[along.size() - 1 - j];
+      std::vector<int> way_one = shortest_path(next, from, to, {});
+      std::vector<int> way_other =
+          way_one.size() > 2 ? shortest_path(next, from, to, {way_one.begin() + 1, way_one.end() - 1}) : std::vector<int>{};
+      if (tried == 0 || !way_other.empty()) {
+        first = from, last = to;
+        one = std::move(way_one), other = std::move(way_other);
+      }
     }
-  if (other.empty()) ways(first, last);
   std::unordered_map<int, int> way;  // 1: on the higher way, -1: on the lower
   if (!other.empty()) {
     auto mean_theta = [&](const std::vector<int>& p) {
@@ -647,9 +655,7 @@ std::unordered_map<int, double> rim_room(const Eyelid& lid, const Points& closed
   auto beyond = [&](double s) { return !measured(s, span); };
   std::unordered_map<int, double> room;
   for (const std::vector<int>* r : {&lid.upper_rim, &lid.lower_rim}) {
-    std::vector<std::pair<double, int>> along;
-    for (int v : *r) along.emplace_back((closed.row(v).transpose() - lid.centre).dot(lid.axis), v);
-    std::sort(along.begin(), along.end());
+    const std::vector<std::pair<double, int>> along = along_axis(closed, *r, lid);
     for (size_t i = 0; i < along.size(); ++i) {
       const bool corner = beyond(along[i].first) && (i == 0 || beyond(along[i - 1].first)) &&
                           (i + 1 == along.size() || beyond(along[i + 1].first));
@@ -964,13 +970,7 @@ void blink(Points& x, const Eyelid& lid, double amount) {
 
 double eyelid_gap(const Points& x, const Eyelid& lid) {
   if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return 0;
-  auto ordered = [&](const std::vector<int>& rim) {
-    std::vector<std::pair<double, int>> out;
-    for (int v : rim) out.emplace_back((x.row(v).transpose() - lid.centre).dot(lid.axis), v);
-    std::sort(out.begin(), out.end());
-    return out;
-  };
-  const auto upper = ordered(lid.upper_rim), lower = ordered(lid.lower_rim);
+  const auto upper = along_axis(x, lid.upper_rim, lid), lower = along_axis(x, lid.lower_rim, lid);
   // Across the opening, corners left out: there the rims already meet (round
   // the caruncle they run up and down, and "across" has no meaning).
   const std::pair<double, double> span = rims_span(x, lid);
