@@ -109,13 +109,7 @@ TEST(Eyelids, AFullBlinkClosesTheEyeWithoutEnteringTheEyeball) {
 int turned_over(const Eye& e, const Eyelid& lid) {
   Points closed = e.mesh.vertices;
   blink(closed, lid, 1.0);
-  auto normal = [&](const Points& x, Eigen::Index t) {
-    const Vec3 a = x.row(e.mesh.triangles(t, 0)), b = x.row(e.mesh.triangles(t, 1)), c = x.row(e.mesh.triangles(t, 2));
-    return Vec3((b - a).cross(c - a));
-  };
-  int n = 0;
-  for (Eigen::Index t = 0; t < e.mesh.triangles.rows(); ++t) n += normal(e.mesh.vertices, t).dot(normal(closed, t)) <= 0;
-  return n;
+  return turned_over_count(e.mesh, closed);
 }
 
 TEST(Eyelids, UntanglingMendsFoldsWhereTheRimsZigzag) {

@@ -130,20 +130,6 @@ TEST(Jaw, WeightsHaveNoSeamWhereTheNearerHingeChanges) {
   EXPECT_LT(across, 1.2 * beside);
 }
 
-// Skin triangles whose normal turns by more than 90 degrees from rest to x.
-int skin_turned_over(const Scene& s, const Points& x) {
-  int count = 0;
-  for (Eigen::Index t = 0; t < s.mesh.triangles.rows(); ++t) {
-    const auto c = s.mesh.triangles.row(t);
-    if (!s.skin[c[0]]) continue;
-    auto normal = [&](const Points& p) {
-      return Vec3((p.row(c[1]) - p.row(c[0])).transpose().cross((p.row(c[2]) - p.row(c[0])).transpose()));
-    };
-    count += normal(s.mesh.vertices).dot(normal(x)) <= 0;
-  }
-  return count;
-}
-
 TEST(Jaw, AWideOpeningDoesNotTurnTheSkinUnderTheChinOver) {
   // Opened wide, the jaw swings the chin's underside back into the throat: a
   // fade as narrow there as at the jaw's angles folds the skin between them
@@ -156,9 +142,9 @@ TEST(Jaw, AWideOpeningDoesNotTurnTheSkinUnderTheChinOver) {
   narrow.throat_band = narrow.neck_band;
   narrow.throat_drop = 0;
   const double angle = 20 * M_PI / 180;
-  EXPECT_GT(skin_turned_over(s, pose_jaw(s.mesh.vertices, build_jaw(s.mesh, s.topo, s.skin, s.l, s.f, narrow), angle)), 0);
+  EXPECT_GT(turned_over_count(s.mesh, pose_jaw(s.mesh.vertices, build_jaw(s.mesh, s.topo, s.skin, s.l, s.f, narrow), angle), &s.skin), 0);
   const JawRig jaw = build_jaw(s.mesh, s.topo, s.skin, s.l, s.f);
-  EXPECT_EQ(skin_turned_over(s, pose_jaw(s.mesh.vertices, jaw, angle)), 0);
+  EXPECT_EQ(turned_over_count(s.mesh, pose_jaw(s.mesh.vertices, jaw, angle), &s.skin), 0);
   // The chin's front still turns rigidly.
   EXPECT_GT(weight_of(jaw).at(nearest(s.mesh, {0, -6.5, 4.6})), 0.9);
 }

@@ -45,6 +45,22 @@ inline double signed_volume(const Mesh& m) {
   return s;
 }
 
+// Triangles of m whose normal at positions x faces away from (or across)
+// its normal at rest: turned over. With a mask, only triangles whose
+// corners all lie in it.
+inline int turned_over_count(const Mesh& m, const Points& x, const std::vector<char>* mask = nullptr) {
+  int n = 0;
+  for (Eigen::Index t = 0; t < m.triangles.rows(); ++t) {
+    const auto c = m.triangles.row(t);
+    if (mask && !((*mask)[c[0]] && (*mask)[c[1]] && (*mask)[c[2]])) continue;
+    auto normal = [&](const Points& p) {
+      return Vec3((p.row(c[1]) - p.row(c[0])).transpose().cross((p.row(c[2]) - p.row(c[0])).transpose()));
+    };
+    n += normal(m.vertices).dot(normal(x)) <= 0;
+  }
+  return n;
+}
+
 // Triangles with an angle above 90 degrees (Meyer's mixed-area special case).
 inline int obtuse_triangle_count(const Mesh& m) {
   int n = 0;

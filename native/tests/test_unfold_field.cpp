@@ -16,15 +16,7 @@ int folds(const Mesh& mesh, const std::vector<const MuscleField*>& fields) {
   Points x = mesh.vertices;
   for (const MuscleField* f : fields)
     for (size_t i = 0; i < f->vertices.size(); ++i) x.row(f->vertices[i]) += f->displacement[i].transpose();
-  int count = 0;
-  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    auto n = [&](const Points& p) {
-      const Vec3 a = p.row(mesh.triangles(t, 0)).transpose();
-      return Vec3((p.row(mesh.triangles(t, 1)).transpose() - a).cross(p.row(mesh.triangles(t, 2)).transpose() - a));
-    };
-    count += n(mesh.vertices).dot(n(x)) <= 0;
-  }
-  return count;
+  return turned_over_count(mesh, x);
 }
 
 int folds(const Mesh& mesh, const MuscleField& f) { return folds(mesh, std::vector<const MuscleField*>{&f}); }
