@@ -54,6 +54,8 @@ constexpr int kGiveSteps = 4;
 // 7008's outer corner lies pressed onto the eyeball, and 3 triangles there
 // could not turn back without going nearer.
 constexpr double kMendClearance = 0.002;
+// round_jutting_skin looks only where the opening is at least this share of its widest.
+constexpr double kJutWidth = 0.25;
 constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)
 
 // A vertex in the eye's chart: along the axis, the angle about it (0 straight
@@ -249,6 +251,80 @@ std::optional<double> meeting_angle(const std::vector<RimNode>& upper, const std
 
 bool rim_nodes(std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid);
 
+// The opening's widest stretch of angle at s: the polygon round it (its
+// rims' ways, in the eye's chart) crosses the line at s an even number of
+// times, and every other gap between crossings lies inside. Half-open
+// crossings count a vertex the line only touches twice or not at all.
+std::pair<double, double> widest_opening_at(const std::vector<std::pair<double, double>>& polygon, double s) {
+  std::vector<double> cross;
+  for (size_t i = 0; i < polygon.size(); ++i) {
+    const auto& [sa, ta] = polygon[i];
+    const auto& [sb, tb] = polygon[(i + 1) % polygon.size()];
+    if ((sa <= s) != (sb <= s)) cross.push_back(ta + (s - sa) / (sb - sa) * (tb - ta));
+  }
+  std::sort(cross.begin(), cross.end());
+  std::pair<double, double> widest{0, 0};
+  for (size_t i = 0; i + 1 < cross.size(); i += 2)
+    if (cross[i + 1] - cross[i] > widest.second - widest.first) widest = {cross[i], cross[i + 1]};
+  return widest;
+}
+
+// The vertices where a way runs out and back round skin that juts into the
+// opening: the lower way's edges at or above the top of the opening's
+// widest stretch at their s, the upper way's at or below its bottom, and
+// the vertices between two such along the way where it runs up or down (the
+// jutting skin's tip). Those bound no rim: they are lid skin.
+// ICT 7721's right caruncle lies along the upper rim, a sliver of a slit
+// above it, and the lower way runs round it: taken for the lower rim, the
+// caruncle left the eye open 5.3 % IOD. Only edges that run along the axis
+// (at least half the ways' median step), and only where the stretch is at
+// least kJutWidth of the opening's widest: where the ways run up and down
+// (the corners) the polygon zigzags across itself.
+std::unordered_set<int> round_jutting_skin(const std::vector<int>& upper_way, const std::vector<int>& lower_way,
+                                           const std::vector<Chart>& at) {
+  std::vector<int> loop(upper_way);
+  loop.insert(loop.end(), lower_way.rbegin() + 1, lower_way.rend() - 1);
+  std::vector<std::pair<double, double>> polygon;
+  for (int v : loop) polygon.emplace_back(at[v].s, at[v].theta);
+  std::vector<double> steps;
+  for (size_t i = 0; i < loop.size(); ++i) steps.push_back(std::abs(polygon[(i + 1) % loop.size()].first - polygon[i].first));
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+  const double least_step = 0.5 * steps[steps.size() / 2];
+  struct Edge {
+    size_t i;
+    double theta, bottom, top;
+  };
+  std::vector<Edge> along;
+  double most = 0;
+  for (size_t i = 0; i < loop.size(); ++i) {
+    const auto& [sa, ta] = polygon[i];
+    const auto& [sb, tb] = polygon[(i + 1) % loop.size()];
+    if (std::abs(sb - sa) < least_step) continue;
+    const auto [bottom, top] = widest_opening_at(polygon, 0.5 * (sa + sb));
+    along.push_back({i, 0.5 * (ta + tb), bottom, top});
+    most = std::max(most, top - bottom);
+  }
+  std::unordered_set<int> out, judged;
+  const double slack = 1e-9 * (1 + most);
+  for (const Edge& e : along) {
+    if (e.top - e.bottom < kJutWidth * most) continue;
+    const int a = loop[e.i], b = loop[(e.i + 1) % loop.size()];
+    judged.insert({a, b});
+    if (e.i + 1 < upper_way.size() ? e.theta <= e.bottom + slack : e.theta >= e.top - slack) out.insert({a, b});
+  }
+  for (const std::vector<int>* way : {&upper_way, &lower_way}) {
+    size_t last = way->size();  // the latest judged vertex, along the way
+    for (size_t i = 0; i < way->size(); ++i) {
+      const int v = (*way)[i];
+      if (!judged.count(v)) continue;
+      if (last < i && out.count(v) && out.count((*way)[last]))
+        for (size_t k = last + 1; k < i; ++k) out.insert((*way)[k]);
+      last = i;
+    }
+  }
+  return out;
+}
+
 // The opening: where the lids' outer surface has no triangles. Its rims are
 // the boundary edges of the outer lid triangles (those whose corners all lie
 // on the lid surface, outside the eyeball, near the eye); the largest
@@ -406,9 +482,12 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     for (int v : one) way[v] = one_up ? 1 : -1;
     for (int v : other) way[v] = one_up ? -1 : 1;
   }
+  std::unordered_set<int> jutting;
+  if (!other.empty()) jutting = way[one[1]] > 0 ? round_jutting_skin(one, other, at) : round_jutting_skin(other, one, at);
   const Chart a = at[first], b = at[last];
   for (int v = 0; v < n; ++v) {
     if (!on_rim[v] || root(v) != best || v == first || v == last) continue;
+    if (jutting.count(v)) continue;
     const auto w = way.find(v);
     const double line = a.theta + (at[v].s - a.s) / std::max(b.s - a.s, 1e-300) * (b.theta - a.theta);
     const bool up = w != way.end() ? w->second > 0 : at[v].theta > line;

@@ -22,10 +22,13 @@ struct Eye {
 // in an almond in front cut out (|x| < 0.8, |y| < 0.35 (1 - (x/0.8)^2) on the
 // unit sphere of directions) unless `closed`; eyeball: radius 1, same centre.
 // With a `notch` (a radius of directions), a small hole is cut beyond the
-// outer corner too, below the corner line, touching the opening.
-Eye eye(bool closed = false, double notch = 0, const Eigen::Vector2d& notch_at = {0.86, -0.05}) {
+// outer corner too, below the corner line, touching the opening. With a
+// `spit` (where it ends, in x), a strip of lid skin juts from the inner
+// corner along the upper rim, a slit above it, as a caruncle can (on a finer
+// sphere, so that the slit and the strip are a few triangles across).
+Eye eye(bool closed = false, double notch = 0, const Eigen::Vector2d& notch_at = {0.86, -0.05}, double spit = -1) {
   Eye e;
-  const Mesh shell = icosphere(1.25, 4);
+  const Mesh shell = icosphere(1.25, spit > -1 ? 5 : 4);
   std::vector<Vec3> v;
   std::vector<Eigen::Vector3i> t;
   for (Eigen::Index i = 0; i < shell.vertices.rows(); ++i) v.push_back(shell.vertices.row(i).transpose());
@@ -33,7 +36,9 @@ Eye eye(bool closed = false, double notch = 0, const Eigen::Vector2d& notch_at =
     const Eigen::Vector3i c = shell.triangles.row(i).transpose();
     const Vec3 d = ((v[c[0]] + v[c[1]] + v[c[2]]) / 3).normalized();
     const double x = d.x() / 0.8;
-    if (!closed && d.z() > 0 && std::abs(x) < 1 && std::abs(d.y()) < 0.35 * (1 - x * x)) continue;
+    const double top = 0.35 * (1 - x * x);
+    const bool in_spit = d.x() < spit && d.y() < top - 0.07 && (d.y() > top - 0.15 || d.x() < -0.7);
+    if (!closed && d.z() > 0 && std::abs(x) < 1 && std::abs(d.y()) < top && !in_spit) continue;
     if (notch > 0 && d.z() > 0 && (Eigen::Vector2d(d.x(), d.y()) - notch_at).norm() < notch) continue;
     t.push_back(c);
   }
@@ -154,6 +159,24 @@ TEST(Eyelids, ASmallHoleBeyondACornerDoesNotSplitTheRimsThere) {
   Points closed = e.mesh.vertices;
   blink(closed, lid, 1.0);
   EXPECT_LT(eyelid_gap(closed, lid), 0.012);  // 0.009 without the hole; 0.018 split there
+}
+
+TEST(Eyelids, SkinJuttingIntoTheOpeningAlongOneRimIsNotTakenForTheOther) {
+  // The lower rim's way runs out along the spit's top and back along its
+  // bottom. Taken for the lower rim there, the spit left almost no opening
+  // to close: open 0.196 (ICT 7721's right caruncle: 5.3 % IOD).
+  const double spit_end = -0.3;
+  const Eye e = eye(false, 0, {}, spit_end);
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  for (int v : lid.lower_rim) {
+    const Vec3 d = e.mesh.vertices.row(v).transpose().normalized();
+    if (d.x() > -0.55 && d.x() < -0.3) EXPECT_LT(d.y(), 0) << v;  // (the spit lies above the middle there)
+  }
+  Points closed = e.mesh.vertices;
+  blink(closed, lid, 1.0);
+  // About 1 % IOD: where the spit meets the lower lid, the rims close over a short way.
+  EXPECT_LT(eyelid_gap(closed, lid), 0.025);
+  EXPECT_EQ(turned_over(e, lid), 0);
 }
 
 TEST(Eyelids, ABlinkSlidesAlongTheAxisInProportion) {
