@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace facerig {
 namespace {
@@ -33,6 +34,7 @@ constexpr double kBehindBand = 0.08;
 // A separate part smaller than this many mouth widths across is a tooth
 // (it moves or stays whole); a larger one is gums, tongue, a mouth bag.
 constexpr double kSmallPart = 1.0;
+
 
 }  // namespace
 
@@ -137,7 +139,94 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
       jaw.weights.push_back(weight);
     }
   }
+  std::vector<double> angles;
+  for (int k = 1; k <= o.unfold_steps; ++k) angles.push_back(o.unfold_angle * k / o.unfold_steps);
+  even_out_jaw_folds(jaw, mesh, topo, angles, o.unfold_rounds);
   return jaw;
+}
+
+int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, const std::vector<double>& angles,
+                        int rounds) {
+  const int n = topo.vertex_count();
+  std::vector<double> weight(static_cast<size_t>(n), 0.0);  // by representative
+  for (size_t i = 0; i < jaw.vertices.size(); ++i) weight[topo.representative[jaw.vertices[i]]] = jaw.weights[i];
+  std::vector<Eigen::Index> reached;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (weight[topo.representative[mesh.triangles(t, k)]] > 0) {
+        reached.push_back(t);
+        break;
+      }
+  // (the reached triangles' corners, by representative, turned by each angle)
+  std::vector<int> slot(static_cast<size_t>(n), -1), reps;
+  for (Eigen::Index t : reached)
+    for (int k = 0; k < 3; ++k) {
+      const int r = topo.representative[mesh.triangles(t, k)];
+      if (slot[r] < 0) slot[r] = static_cast<int>(reps.size()), reps.push_back(r);
+    }
+  std::vector<std::vector<Vec3>> turned(angles.size() + 1, std::vector<Vec3>(reps.size()));
+  auto turn_all = [&] {
+    for (size_t i = 0; i < reps.size(); ++i) {
+      const Vec3 p = mesh.vertices.row(reps[i]).transpose();
+      turned[0][i] = p;
+      for (size_t a = 0; a < angles.size(); ++a)
+        turned[a + 1][i] = jaw.hinge_R + Eigen::AngleAxisd(weight[reps[i]] * angles[a], jaw.axis) * (p - jaw.hinge_R);
+    }
+  };
+  auto normal = [&](Eigen::Index t, size_t a) {
+    const Vec3& p = turned[a][slot[topo.representative[mesh.triangles(t, 0)]]];
+    return Vec3((turned[a][slot[topo.representative[mesh.triangles(t, 1)]]] - p)
+                    .cross(turned[a][slot[topo.representative[mesh.triangles(t, 2)]]] - p));
+  };
+  auto folded = [&] {
+    turn_all();
+    std::vector<Eigen::Index> out;
+    for (Eigen::Index t : reached) {
+      const Vec3 before = normal(t, 0);
+      if (before.squaredNorm() == 0) continue;
+      for (size_t a = 1; a <= angles.size(); ++a)
+        if (before.dot(normal(t, a)) <= 0) {
+          out.push_back(t);
+          break;
+        }
+    }
+    return out;
+  };
+  std::vector<Eigen::Index> folds = folded();
+  if (folds.empty()) return 0;
+  size_t fewest = folds.size();
+  const std::vector<double> first = weight;
+  std::vector<double> best = weight;
+  for (int round = 0; round < rounds && !folds.empty(); ++round) {
+    std::unordered_map<int, std::pair<double, int>> asks;  // representative: (sum, count)
+    for (Eigen::Index t : folds) {
+      double mean = 0;
+      for (int k = 0; k < 3; ++k) mean += weight[topo.representative[mesh.triangles(t, k)]] / 3;
+      for (int k = 0; k < 3; ++k) {
+        auto& a = asks[topo.representative[mesh.triangles(t, k)]];
+        a.first += mean;
+        ++a.second;
+      }
+    }
+    for (const auto& [r, a] : asks) weight[r] = a.first / a.second;
+    folds = folded();
+    if (folds.size() < fewest) fewest = folds.size(), best = weight;
+  }
+  // (only the evened-out vertices change: a copy welded to skin from
+  // another part may have had its own weight)
+  std::vector<double> own(static_cast<size_t>(n), 0.0);
+  for (size_t i = 0; i < jaw.vertices.size(); ++i) own[jaw.vertices[i]] = jaw.weights[i];
+  jaw.vertices.clear();
+  jaw.weights.clear();
+  for (int v = 0; v < n; ++v) {
+    const int r = topo.representative[v];
+    const double w = best[r] != first[r] ? best[r] : own[v];
+    if (w > 0) {
+      jaw.vertices.push_back(v);
+      jaw.weights.push_back(w);
+    }
+  }
+  return static_cast<int>(fewest);
 }
 
 void turn_jaw(Points& x, const JawRig& jaw, double angle) {

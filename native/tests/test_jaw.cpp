@@ -141,12 +141,46 @@ TEST(Jaw, AWideOpeningDoesNotTurnTheSkinUnderTheChinOver) {
   JawOptions narrow;
   narrow.throat_band = narrow.neck_band;
   narrow.throat_drop = 0;
+  narrow.unfold_rounds = 0;  // (evening out mends those too: the fade is what is tested)
   const double angle = 20 * M_PI / 180;
   EXPECT_GT(turned_over_count(s.mesh, pose_jaw(s.mesh.vertices, build_jaw(s.mesh, s.topo, s.skin, s.l, s.f, narrow), angle), &s.skin), 0);
   const JawRig jaw = build_jaw(s.mesh, s.topo, s.skin, s.l, s.f);
   EXPECT_EQ(turned_over_count(s.mesh, pose_jaw(s.mesh.vertices, jaw, angle), &s.skin), 0);
   // The chin's front still turns rigidly.
   EXPECT_GT(weight_of(jaw).at(nearest(s.mesh, {0, -6.5, 4.6})), 0.9);
+}
+
+TEST(Jaw, WhereTheTurnFoldsATriangleTheWeightsAreEvenedOutRoundIt) {
+  // A shelf under the hinge axis, as the mouth's floor lies: opening moves
+  // it back as well as down, each vertex by its weight. One vertex weighted
+  // well above its neighbours moves back past the row behind it.
+  const int n = 9;
+  Mesh shelf = flat_grid(n, 1.0);
+  for (Eigen::Index v = 0; v < shelf.vertices.rows(); ++v)
+    shelf.vertices.row(v) = Eigen::RowVector3d(shelf.vertices(v, 0), -1.0, 2.0 + 0.1 * shelf.vertices(v, 1));
+  const Topology topo = build_topology(shelf, 1e-9);
+  JawRig jaw;  // hinges on the x axis
+  jaw.hinge_L = Vec3(1, 0, 0);
+  const int spike = n * n / 2;
+  for (int v = 0; v < n * n; ++v) {
+    jaw.vertices.push_back(v);
+    jaw.weights.push_back(v == spike ? 0.8 : 0.5);
+  }
+  const std::vector<double> angles{0.1, 0.2, 0.35};
+  auto folds = [&](const JawRig& j) {
+    int most = 0;
+    for (double a : angles) most = std::max(most, turned_over_count(shelf, pose_jaw(shelf.vertices, j, a)));
+    return most;
+  };
+  ASSERT_GT(folds(jaw), 0);
+  EXPECT_EQ(even_out_jaw_folds(jaw, shelf, topo, angles, 20), 0);
+  EXPECT_EQ(folds(jaw), 0);
+  // Only the spike and the rings round it changed.
+  const auto w = weight_of(jaw);
+  ASSERT_EQ(w.size(), static_cast<size_t>(n * n));
+  EXPECT_LT(w.at(spike), 0.8);
+  EXPECT_EQ(w.at(0), 0.5);
+  EXPECT_EQ(w.at(n * n - 1), 0.5);
 }
 
 TEST(Jaw, LowerTeethFollowRigidlyUpperTeethStay) {

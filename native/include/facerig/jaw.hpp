@@ -3,6 +3,7 @@
 // hinges, acting on the skin below the mouth and the chin with weights that
 // grow from the hinges to the lower lip, and on the lower teeth, gums and
 // tongue rigidly.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,13 @@ struct JawOptions {
   // which turns rigidly.
   double throat_band = 0.45;
   double throat_drop = 0.12;
+  // Where opening the jaw by up to unfold_angle (radians; checked in
+  // unfold_steps even steps) turns a triangle over, the weights are evened
+  // out round it, for up to unfold_rounds rounds (even_out_jaw_folds). The
+  // presets open up to 15 degrees, ARKit's jawOpen 20.
+  double unfold_angle = 25 * M_PI / 180;
+  int unfold_steps = 5;
+  int unfold_rounds = 20;
 };
 
 struct JawRig {
@@ -55,6 +63,20 @@ struct JawRig {
 // proportions. Throws InputError when the mouth corners are missing.
 JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& landmarks,
                  const HeadFrame& frame, const JawOptions& options = {});
+
+// Where opening the jaw by any of `angles` (radians) turns a triangle of
+// `mesh` over, its corners take their mean weight (a vertex in several such
+// triangles the mean of what they ask: it turns as one piece); again, until
+// none turns over or `rounds` run out, keeping the round with the fewest.
+// Each round evens out one more ring round a fold. Copies welded by `topo`
+// share one weight. Returns how many triangles still turn over.
+// Why: inside the mouth corners ICT's skin has slivers (0.004-0.07 high for
+// 1 long; 7301, 7405, 7704, 7806): any weight that varies along one turns it
+// over. Evening out a sliver's corners once only moved the fold to its
+// neighbours; ring by ring, the neighbours even out too. (7208's sliver
+// folds at 5 degrees and still does.)
+int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, const std::vector<double>& angles,
+                       int rounds);
 
 // The rest positions with the jaw opened by `angle` radians (positive opens:
 // the chin goes down and back), each vertex turned by weight * angle about the axis.
