@@ -13,12 +13,14 @@
 #include "facerig/face_muscles.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace facerig {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kBone = 0.03;  // origins lie this far (in W) under the skin
+constexpr double kSlitMargin = 0.2;  // see add_side's bound
 
 Vec3 lerp(const Vec3& a, const Vec3& b, double t) { return a + t * (b - a); }
 
@@ -73,6 +75,23 @@ class Face {
     return or_else(Landmark::lip_lower_center, mouth_centre() + offset(1, 0, -0.05, 0.02), "below the mouth's centre");
   }
   Vec3 world(const Vec3& local) const { return f_.world(local); }
+  // The plane through the mouth's corners and its slit's middle (between the
+  // lip centres), its normal up; the corners' direction, half their
+  // distance, and the lips' height (centre to centre).
+  struct Slit {
+    Vec3 middle, up, across;
+    double half, lips;
+  };
+  Slit slit() const {
+    const Vec3 middle = 0.5 * (lip_upper() + lip_lower()), across = mouth(1) - mouth(-1);
+    Vec3 n = across.cross(middle - mouth(-1));
+    if (n.norm() < 1e-6 * across.squaredNorm()) n = Vec3::UnitZ().cross(across);
+    n.normalize();
+    if (n.y() < 0) n = -n;
+    auto direction = [&](const Vec3& d) { return Vec3(f_.world(d) - f_.world(Vec3::Zero())); };
+    return {world(middle), direction(n), direction(across.normalized()), 0.5 * across.norm(),
+            (lip_upper() - lip_lower()).norm()};
+  }
 
  private:
   Vec3 or_else(Landmark k, const Vec3& estimate, const char* how, bool reject = false) const {
@@ -115,6 +134,22 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   auto add = [&](const char* name, const Vec3& origin, const Vec3& insertion, const Shape& shape) {
     out.push_back(linear(face, name + side, on_bone(face, origin), insertion, shape));
   };
+  // The lips' own muscles stop at the slit (the corners' muscles act on both
+  // lips): the lip centre lies at the edge of the levators' reach, and a
+  // reach long enough to raise it on MakeHuman's head and ICT 7409 (0.2-0.4
+  // % IOD in disgust) raised the lower lip too, 0.6-1.7 % IOD on ICT 7000,
+  // the scan and the MediaPipe mask. Towards the corners the bound gives way
+  // by up to kSlitMargin of the lips' height: the sample head's corner vertex
+  // lies 2.5 % IOD below the plane, the mask's lower lip centre 2 % below.
+  const Face::Slit slit = face.slit();
+  auto bound = [&](int above) {
+    LinearMuscle& m = out.back();
+    m.bound_point = slit.middle;
+    m.bound_normal = above * slit.up;
+    m.bound_across = slit.across;
+    m.bound_half = slit.half;
+    m.bound_margin = kSlitMargin * slit.lips;
+  };
   const Vec3 mouth = face.mouth(s), up = face.lip_upper(), low = face.lip_lower();
   const Vec3 ear = face.ear_root(s), wing = face.nose_wing(s);
   const Vec3 bi = face.brow_inner(s), bo = face.brow_outer(s), bm = 0.5 * (bi + bo);
@@ -132,14 +167,17 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // Zygomatic minor: from the cheekbone below the outer eye to the upper lip's outer third.
   add("zygomatic_minor", lerp(ear, face.eye_outer(s), 0.55) + face.offset(s, 0, -0.10, 0), lerp(mouth, up, 0.35),
       {20, 0.7, 1.15, 0.12});
+  bound(+1);
   // Levator labii superioris: from below the eye (infraorbital margin) to the
   // upper lip. A 25 degree cone: the lip's centre rises with the rest of it
   // (at 20 degrees an upper lip standing forwards, ICT 7010's, rose 0.4 %
   // IOD in disgust).
   add("levator_labii_superioris", face.eye_centre(s) + face.offset(s, 0, -0.07, 0), lerp(up, mouth, 0.4),
-      {25, 0.7, 1.15, 0.22});
+      {25, 0.7, 1.25, 0.18});
+  bound(+1);
   // Its alaeque nasi part: beside the nose bridge down to the wing (and the lip beneath).
   add("levator_labii_alaeque_nasi", face.eye_inner(s) + face.offset(s, -0.01, -0.03, 0), wing, {18, 0.7, 1.3, 0.18});
+  bound(+1);
   // Nasalis (paper: from the nose wing and tip): across the side of the nose.
   add("nasalis", wing + face.offset(s, 0.03, -0.01, 0), lerp(wing, face.nose_tip(), 0.5) + face.offset(s, 0, 0.03, 0),
       {25, 0.6, 1.2, 0.10});
@@ -152,8 +190,10 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // Depressor labii inferioris: from the jaw below the lower lip's outer part.
   const Vec3 lower_third = lerp(low, mouth, 0.4);
   add("depressor_labii_inferioris", lower_third + face.offset(s, 0, -0.13, 0), lower_third, {18, 0.7, 1.15, 0.20});
+  bound(-1);
   // Mentalis: from the chin up into the skin below the lower lip.
   add("mentalis", low + face.offset(s, 0.03, -0.14, -0.01), low + face.offset(s, 0.03, -0.06, 0), {35, 0.6, 1.4, 0.10});
+  bound(-1);
   // Frontalis: from the scalp's aponeurosis high on the forehead down to the
   // brow; inner, middle (major) and outer bellies, and a secondary one that
   // lifts the forehead's skin above the brow between inner and middle.

@@ -1,8 +1,19 @@
 #include "facerig/muscle_models.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace facerig {
+
+namespace {
+
+bool beyond_bound(const LinearMuscle& m, const Vec3& p) {
+  const double t = std::min(1.0, std::abs((p - m.bound_point).dot(m.bound_across)) / m.bound_half);
+  return (p - m.bound_point).dot(m.bound_normal) < -m.bound_margin * t * t;
+}
+
+}  // namespace
 
 MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed) {
   const Vec3 axis = m.insertion - m.origin;
@@ -20,6 +31,7 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
     const Vec3 to = rest.row(v).transpose() - m.origin;
     const double d = to.norm();
     if (d <= 0 || d >= m.falloff_end) continue;
+    if (beyond_bound(m, rest.row(v).transpose())) continue;
     const double c = dir.dot(to) / d;
     if (c <= cos_zone) continue;  // outside the cone (or behind the origin)
     const double mu = std::acos(std::min(1.0, c));

@@ -42,6 +42,9 @@ void mirror_right_from_left(std::vector<LinearMuscle>& muscles, const ExactMirro
         right.insertion = reflect(left.insertion, m);
         right.falloff_start = left.falloff_start;
         right.falloff_end = left.falloff_end;
+        right.bound_point = reflect(left.bound_point, m);
+        right.bound_normal = reflect(left.bound_point + left.bound_normal, m) - right.bound_point;
+        right.bound_across = reflect(left.bound_point + left.bound_across, m) - right.bound_point;
       }
   }
 }

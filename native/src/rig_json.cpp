@@ -14,14 +14,18 @@ Json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 vec(const Json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
 Json linear_json(const LinearMuscle& m) {
-  return {{"name", m.name},
-          {"type", "linear"},
-          {"origin", vec(m.origin)},
-          {"insertion", vec(m.insertion)},
-          {"zone_angle_degrees", m.zone_angle / kDeg},
-          {"falloff_start", m.falloff_start},
-          {"falloff_end", m.falloff_end},
-          {"strength", m.strength}};
+  Json j = {{"name", m.name},
+            {"type", "linear"},
+            {"origin", vec(m.origin)},
+            {"insertion", vec(m.insertion)},
+            {"zone_angle_degrees", m.zone_angle / kDeg},
+            {"falloff_start", m.falloff_start},
+            {"falloff_end", m.falloff_end},
+            {"strength", m.strength}};
+  if (m.bound_normal.squaredNorm() > 0)
+    j["bound"] = {{"point", vec(m.bound_point)}, {"normal", vec(m.bound_normal)}, {"across", vec(m.bound_across)},
+                  {"half", m.bound_half}, {"margin", m.bound_margin}};
+  return j;
 }
 
 Json sphincter_json(const SphincterMuscle& m) {
@@ -131,6 +135,14 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
         l.falloff_start = m.at("falloff_start").get<double>();
         l.falloff_end = m.at("falloff_end").get<double>();
         l.strength = m.at("strength").get<double>();
+        if (m.contains("bound")) {
+          const Json& b = m.at("bound");
+          l.bound_point = vec(b.at("point"));
+          l.bound_normal = vec(b.at("normal"));
+          l.bound_across = vec(b.at("across"));
+          l.bound_half = b.at("half").get<double>();
+          l.bound_margin = b.at("margin").get<double>();
+        }
         rig.muscles.muscles.linear.push_back(l);
       } else if (type == "sphincter") {
         SphincterMuscle s;

@@ -1,6 +1,7 @@
 // Muscles placed from landmarks: the paper's rules, symmetry, scale.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -110,6 +111,31 @@ TEST(FaceMuscles, OrbicularisOrisSpansTheMouth) {
   EXPECT_NEAR(o.ly, 1.3 * (l[Landmark::lip_upper_center].position - c).norm(), 1e-9);
   EXPECT_NEAR(std::abs(o.axis_x.x()), 1.0, 1e-12);
   EXPECT_NEAR(o.axis_x.dot(o.axis_y), 0.0, 1e-12);
+}
+
+TEST(FaceMuscles, TheLipsOwnMusclesStopAtTheSlit) {
+  // The upper lip's muscles leave the lower lip's centre still, the lower
+  // lip's the upper's; both reach past the slit by its corners, where the
+  // lips meet. The corners' muscles are not bound.
+  const Landmarks l = face_landmarks();
+  const FaceMuscles m = place_face_muscles(l, frame());
+  const Vec3 upper = l[Landmark::lip_upper_center].position, lower = l[Landmark::lip_lower_center].position;
+  auto reaches = [](const LinearMuscle& x, const Vec3& p) {
+    const double t = std::min(1.0, std::abs((p - x.bound_point).dot(x.bound_across)) / x.bound_half);
+    return (p - x.bound_point).dot(x.bound_normal) >= -x.bound_margin * t * t;
+  };
+  std::set<std::string> bound;
+  for (const LinearMuscle& x : m.linear) {
+    if (x.bound_normal.squaredNorm() == 0) continue;
+    bound.insert(x.name.substr(0, x.name.size() - 2));
+    const bool of_upper = reaches(x, upper);
+    EXPECT_NE(of_upper, reaches(x, lower)) << x.name;
+    EXPECT_TRUE(reaches(x, l[Landmark::mouth_corner_L].position)) << x.name;
+    EXPECT_TRUE(reaches(x, l[Landmark::mouth_corner_R].position)) << x.name;
+    EXPECT_EQ(of_upper, x.name.find("levator") == 0 || x.name.find("zygomatic_minor") == 0) << x.name;
+  }
+  EXPECT_EQ(bound, (std::set<std::string>{"levator_labii_superioris", "levator_labii_alaeque_nasi", "zygomatic_minor",
+                                          "depressor_labii_inferioris", "mentalis"}));
 }
 
 TEST(FaceMuscles, EverythingScalesWithTheHead) {

@@ -77,6 +77,29 @@ TEST(LinearMuscle, OnlyItsZoneMoves) {
   EXPECT_TRUE(linear_field(m, rest, &none).vertices.empty());
 }
 
+TEST(LinearMuscle, ABoundStopsItAtAPlaneGivingWayTowardsItsEnds) {
+  // The plane y = 0, across along z over half a width of 1, giving way by
+  // up to 0.2 there: a lip's muscle, the slit, the mouth's corners.
+  LinearMuscle m = muscle();
+  m.zone_angle = M_PI / 3;
+  m.bound_point = Vec3(3, 0, 0);
+  m.bound_normal = Vec3(0, 1, 0);
+  m.bound_across = Vec3(0, 0, 1);
+  m.bound_half = 1;
+  m.bound_margin = 0.2;
+  const LinearMuscle free = [&] {
+    LinearMuscle f = m;
+    f.bound_normal = Vec3::Zero();
+    return f;
+  }();
+  for (const Vec3& p : {Vec3(3, 0.3, 0), Vec3(3, 0, 0), Vec3(3, -0.15, 1.2)})  // on its side, on the plane, given way to
+    EXPECT_TRUE(moved(m, p).isApprox(moved(free, p))) << p.transpose();
+  for (const Vec3& p : {Vec3(3, -0.3, 0), Vec3(3, -0.1, 0.5), Vec3(3, -0.25, 1.2)}) {
+    EXPECT_GT(moved(free, p).norm(), 0) << p.transpose();
+    EXPECT_EQ(moved(m, p), Vec3::Zero()) << p.transpose();
+  }
+}
+
 TEST(LinearMuscle, RefusesMusclesWithoutAShape) {
   LinearMuscle m = muscle();
   m.insertion = m.origin;

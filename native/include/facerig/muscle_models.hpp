@@ -38,6 +38,13 @@ struct LinearMuscle {
   double falloff_start = 0;  // Rs, distance from the origin
   double falloff_end = 0;    // Rf > Rs
   double strength = 0.15;
+  // A muscle of one lip does not reach across the mouth's slit into the
+  // other: when bound_normal is not zero, skin moves only on its side of the
+  // plane through bound_point, or less than bound_margin * t^2 behind it,
+  // t = min(1, |offset along bound_across (unit)| / bound_half): the lips
+  // meet at the corners (t = 1), where both move.
+  Vec3 bound_point = Vec3::Zero(), bound_normal = Vec3::Zero(), bound_across = Vec3::UnitX();
+  double bound_half = 1, bound_margin = 0;
 };
 
 // A sphincter (Waters' elliptic muscle): skin inside the ellipse with centre
