@@ -125,6 +125,18 @@ class SharedHeadsRigTest(unittest.TestCase):
         for obj, _ in helpers.ict_textured_heads((7306, 7408, 7503, 7514, 7614)):
             check_head(self, obj)
 
+    def test_identities_that_broke_session_13s_rig_pass(self):
+        # 7721: its right caruncle, along the upper rim, was taken for the
+        # lower rim (open 5.3 % IOD); 7806: a sliver inside the mouth corner
+        # turned over whenever the jaw opened; 7409: the upper lip's centre
+        # rose 0.4 % IOD in disgust, at the edge of the levators' reach.
+        for obj, _ in helpers.ict_textured_heads((7409, 7721, 7806)):
+            check_head(self, obj)
+
+    def test_makehuman_head_passes(self):
+        # Another topology, coarse, no texture (its upper lip rose 0.2 % IOD in disgust).
+        check_head(self, self.path("makehuman/makehuman_head.obj"))
+
     def test_scan_passes(self):
         check_head(self, self.path("lee_perry_smith/lee_perry_smith.obj"))
 
