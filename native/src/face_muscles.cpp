@@ -219,6 +219,11 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // from it) would be drawn outwards.
   const Vec3 root(0.0, bi.y() - 0.03 * face.w(), bi.z());
   add("corrugator", root, bi, {35, 1.0, 1.4, 0.20});
+  // Depressor supercilii, standing in for the orbital orbicularis oculi as
+  // well: from the orbit's rim above the inner eye corner to the brow's
+  // middle, its cone over the whole brow: lowers the brow, its outer part
+  // inwards too. The corrugator alone moves only the brow's inner end.
+  add("depressor_supercilii", face.eye_inner(s) + face.offset(s, 0, 0.03, 0), bm, {50, 1.0, 2.0, 0.15});
 }
 
 SphincterMuscle sphincter(const Face& face, const std::string& name, const Vec3& centre, const Vec3& across,

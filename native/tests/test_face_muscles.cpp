@@ -42,15 +42,15 @@ HeadFrame frame(double scale = 1.0) {
   return f;
 }
 
-TEST(FaceMuscles, ThirtyOneLinearAndThreeSphinctersNamedBySide) {
+TEST(FaceMuscles, ThirtyThreeLinearAndThreeSphinctersNamedBySide) {
   const FaceMuscles m = place_face_muscles(face_landmarks(), frame());
-  EXPECT_EQ(m.linear.size(), 31u);
+  EXPECT_EQ(m.linear.size(), 33u);
   EXPECT_EQ(m.sphincters.size(), 3u);
   EXPECT_TRUE(m.estimated.empty());
   std::set<std::string> names;
   for (const auto& x : m.linear) names.insert(x.name);
   for (const auto& x : m.sphincters) names.insert(x.name);
-  EXPECT_EQ(names.size(), 34u);  // no two alike
+  EXPECT_EQ(names.size(), 36u);  // no two alike
   for (const char* n : {"zygomatic_major_L", "zygomatic_major_R", "frontalis_inner_L", "corrugator_R", "mentalis_L",
                         "procerus", "orbicularis_oris", "orbicularis_oculi_L", "orbicularis_oculi_R"})
     EXPECT_TRUE(names.count(n)) << n;
@@ -70,7 +70,7 @@ TEST(FaceMuscles, LeftAndRightMirrorEachOther) {
     EXPECT_NEAR(x.zone_angle, r.zone_angle, 1e-12) << x.name;
     ++pairs;
   }
-  EXPECT_EQ(pairs, 15);
+  EXPECT_EQ(pairs, 16);
 }
 
 TEST(FaceMuscles, ZygomaticMajorFollowsThePaper) {
@@ -151,7 +151,7 @@ TEST(FaceMuscles, EverythingScalesWithTheHead) {
 
 TEST(FaceMuscles, MissingEarsAreEstimatedMissingEyesAreRefused) {
   const FaceMuscles m = place_face_muscles(face_landmarks(1.0, false), frame());
-  EXPECT_EQ(m.linear.size(), 31u);
+  EXPECT_EQ(m.linear.size(), 33u);
   ASSERT_EQ(m.estimated.size(), 2u);  // each ear root, once
   EXPECT_NE(m.estimated[0].find("ear_root"), std::string::npos);
   Landmarks l = face_landmarks();

@@ -42,7 +42,7 @@ Ball ball(double lean = 0.0) {
 TEST(FaceRig, EvaluateIsSparseAdditiveAndDeterministic) {
   const Ball b = ball();
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
-  EXPECT_EQ(rig.muscle_names().size(), 34u);
+  EXPECT_EQ(rig.muscle_names().size(), 36u);
   EXPECT_EQ(rig.muscle_index("no_such_muscle"), -1);
   // Neutral is the rest pose, exactly.
   EXPECT_EQ(evaluate(rig, b.mesh.vertices, {}), b.mesh.vertices);
