@@ -39,7 +39,7 @@ struct JawOptions {
   // out round it, for up to unfold_rounds rounds (even_out_jaw_folds). The
   // presets open up to 15 degrees, ARKit's jawOpen 20.
   double unfold_angle = 25 * M_PI / 180;
-  int unfold_steps = 5;
+  int unfold_steps = 3;
   int unfold_rounds = 20;
 };
 
