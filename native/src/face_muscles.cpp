@@ -171,7 +171,10 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // Levator labii superioris: from below the eye (infraorbital margin) to the
   // upper lip. A 25 degree cone: the lip's centre rises with the rest of it
   // (at 20 degrees an upper lip standing forwards, ICT 7010's, rose 0.4 %
-  // IOD in disgust).
+  // IOD in disgust). The centre lies beyond the insertion (1.1 of the
+  // length on MakeHuman's head), so the reach is 1.25; at that reach a
+  // strength of 0.22 folded 12 triangles in disgust over 176 ICT heads, 0.18
+  // (ICT's mouthUpperUp's own size) one.
   add("levator_labii_superioris", face.eye_centre(s) + face.offset(s, 0, -0.07, 0), lerp(up, mouth, 0.4),
       {25, 0.7, 1.25, 0.18});
   bound(+1);

@@ -35,7 +35,6 @@ constexpr double kBehindBand = 0.08;
 // (it moves or stays whole); a larger one is gums, tongue, a mouth bag.
 constexpr double kSmallPart = 1.0;
 
-
 }  // namespace
 
 JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& l,

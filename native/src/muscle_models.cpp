@@ -1,7 +1,6 @@
 #include "facerig/muscle_models.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 
 namespace facerig {
@@ -22,6 +21,8 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
   if (!(m.falloff_end > m.falloff_start) || m.falloff_start <= 0)
     throw InputError("muscle '" + m.name + "' needs 0 < falloff_start < falloff_end");
   if (!(m.zone_angle > 0)) throw InputError("muscle '" + m.name + "' needs a zone angle above 0");
+  if (m.bound_normal.squaredNorm() > 0 && !(m.bound_half > 0 && m.bound_margin >= 0))
+    throw InputError("muscle '" + m.name + "' needs a bound with half > 0 and margin >= 0");
   const Vec3 dir = axis / length;
   const double cos_zone = std::cos(m.zone_angle);
   MuscleField f;

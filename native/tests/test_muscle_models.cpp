@@ -107,6 +107,10 @@ TEST(LinearMuscle, RefusesMusclesWithoutAShape) {
   m = muscle();
   m.falloff_end = m.falloff_start;
   EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
+  m = muscle();
+  m.bound_normal = Vec3(0, 1, 0);
+  m.bound_half = 0;
+  EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
 }
 
 TEST(SphincterMuscle, DrawsTheEllipseTowardsItsCentre) {

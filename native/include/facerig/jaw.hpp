@@ -69,7 +69,9 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
 // triangles the mean of what they ask: it turns as one piece); again, until
 // none turns over or `rounds` run out, keeping the round with the fewest.
 // Each round evens out one more ring round a fold. Copies welded by `topo`
-// share one weight. Returns how many triangles still turn over.
+// share one weight. Only the triangles the jaw reaches at first are looked
+// at (a still corner of one may take some weight; its other triangles are
+// not). Returns how many triangles still turn over.
 // Why: inside the mouth corners ICT's skin has slivers (0.004-0.07 high for
 // 1 long; 7301, 7405, 7704, 7806): any weight that varies along one turns it
 // over. Evening out a sliver's corners once only moved the fold to its
