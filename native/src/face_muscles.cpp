@@ -191,8 +191,11 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // Depressor anguli oris: from the jaw's edge below the corner.
   add("depressor_anguli_oris", mouth + face.offset(s, 0.05, -0.17, 0), mouth, {18, 0.75, 1.15, 0.20});
   // Depressor labii inferioris: from the jaw below the lower lip's outer part.
+  // A 30 degree cone reaching 1.4 of its length, at 0.30: the lower lip goes
+  // down as a whole, as in ICT's mouthLowerDown (an 18 degree cone reaching
+  // 1.15 moved 40-75 vertices of ICT's lip; cosine 0.21, now 0.41).
   const Vec3 lower_third = lerp(low, mouth, 0.4);
-  add("depressor_labii_inferioris", lower_third + face.offset(s, 0, -0.13, 0), lower_third, {18, 0.7, 1.15, 0.20});
+  add("depressor_labii_inferioris", lower_third + face.offset(s, 0, -0.13, 0), lower_third, {30, 0.7, 1.4, 0.30});
   bound(-1);
   // Mentalis: from the chin up into the skin below the lower lip.
   add("mentalis", low + face.offset(s, 0.03, -0.14, -0.01), low + face.offset(s, 0.03, -0.06, 0), {35, 0.6, 1.4, 0.10});
