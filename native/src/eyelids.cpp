@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "facerig/median.hpp"
 #include "facerig/spatial_grid.hpp"
 #include "facerig/sphere_fit.hpp"
 #include "facerig/untangle.hpp"
@@ -195,8 +196,7 @@ std::vector<RimNode> envelope(const std::vector<RimNode>& rim, bool upper) {
   std::vector<double> step;
   for (size_t i = 1; i < rim.size(); ++i) step.push_back(rim[i].s - rim[i - 1].s);
   if (step.empty()) return rim;
-  std::nth_element(step.begin(), step.begin() + static_cast<long>(step.size() / 2), step.end());
-  const double near = 0.5 * step[step.size() / 2];
+  const double near = 0.5 * median(step);
   std::vector<RimNode> out;
   for (const RimNode& a : rim) {
     bool beaten = false;
@@ -288,8 +288,7 @@ std::unordered_set<int> round_jutting_skin(const std::vector<int>& upper_way, co
   for (int v : loop) polygon.emplace_back(at[v].s, at[v].theta);
   std::vector<double> steps;
   for (size_t i = 0; i < loop.size(); ++i) steps.push_back(std::abs(polygon[(i + 1) % loop.size()].first - polygon[i].first));
-  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
-  const double least_step = 0.5 * steps[steps.size() / 2];
+  const double least_step = 0.5 * median(steps);
   struct Edge {
     size_t i;
     double theta, bottom, top;
@@ -594,21 +593,6 @@ std::vector<Eigen::Index> lid_triangles(const Eyelid& lid, const Mesh& mesh) {
     if (on_lid.count(mesh.triangles(t, 0)) || on_lid.count(mesh.triangles(t, 1)) || on_lid.count(mesh.triangles(t, 2)))
       out.push_back(t);
   return out;
-}
-
-// Whether the triangle with corners c, not degenerate at rest, faces the other way at x.
-bool faces_back(const Points& rest, const Points& x, const Eigen::Vector3i& c) {
-  auto normal = [&](const Points& p) {
-    const Vec3 a = p.row(c[0]).transpose();
-    return Vec3((p.row(c[1]).transpose() - a).cross(p.row(c[2]).transpose() - a));
-  };
-  const Vec3 before = normal(rest);
-  return before.squaredNorm() > 0 && before.dot(normal(x)) <= 0;
-}
-
-// The same for triangle t of the mesh.
-bool turned_over(const Mesh& mesh, const Points& x, Eigen::Index t) {
-  return faces_back(mesh.vertices, x, mesh.triangles.row(t).transpose());
 }
 
 // Where a full blink still turns a triangle over, it is made to turn as

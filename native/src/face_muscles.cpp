@@ -13,7 +13,6 @@
 #include "facerig/face_muscles.hpp"
 
 #include <cmath>
-#include <utility>
 
 namespace facerig {
 namespace {

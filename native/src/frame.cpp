@@ -6,6 +6,7 @@
 #include <numeric>
 #include <optional>
 
+#include "facerig/median.hpp"
 #include "facerig/spatial_grid.hpp"
 #include "facerig/surface_samples.hpp"
 #include "facerig/symmetry.hpp"
@@ -20,12 +21,6 @@ constexpr double kPeakShare = 0.5;
 constexpr double kOtherFeature = 0.15;
 
 Vec3 row(const Mesh& m, int v) { return m.vertices.row(v).transpose(); }
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 // Which eighth of the circle (x, y) falls in, counted from the -x axis
 // anticlockwise: floor((atan2(y, x) + pi) / (pi / 4)), without the atan2,

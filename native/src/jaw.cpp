@@ -15,6 +15,12 @@ Vec3 landmark_or(const Landmarks& l, Landmark k, const Vec3& estimate, const std
   return estimate;
 }
 
+// p turned by `angle` about the jaw's hinge axis. (turn_jaw is evaluate's
+// loop: written as AngleAxis * vector in a helper, evaluate ran 10 % slower.)
+inline Vec3 turned(const JawRig& jaw, const Vec3& p, double angle) {
+  return jaw.hinge_R + Eigen::AngleAxisd(angle, jaw.axis).toRotationMatrix() * (p - jaw.hinge_R);
+}
+
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3 - 2 * x);
@@ -156,39 +162,22 @@ int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, cons
         reached.push_back(t);
         break;
       }
-  // (the reached triangles' corners, by representative, turned by each angle)
-  std::vector<int> slot(static_cast<size_t>(n), -1), reps;
+  // The reached triangles' corners (and their welded copies), turned by
+  // each angle; every other vertex stays at rest.
+  std::vector<char> on_reached(static_cast<size_t>(n), 0);
   for (Eigen::Index t : reached)
-    for (int k = 0; k < 3; ++k) {
-      const int r = topo.representative[mesh.triangles(t, k)];
-      if (slot[r] < 0) slot[r] = static_cast<int>(reps.size()), reps.push_back(r);
-    }
-  std::vector<std::vector<Vec3>> turned(angles.size() + 1, std::vector<Vec3>(reps.size()));
-  auto turn_all = [&] {
-    for (size_t i = 0; i < reps.size(); ++i) {
-      const Vec3 p = mesh.vertices.row(reps[i]).transpose();
-      turned[0][i] = p;
-      for (size_t a = 0; a < angles.size(); ++a)
-        turned[a + 1][i] = jaw.hinge_R + Eigen::AngleAxisd(weight[reps[i]] * angles[a], jaw.axis) * (p - jaw.hinge_R);
-    }
-  };
-  auto normal = [&](Eigen::Index t, size_t a) {
-    const Vec3& p = turned[a][slot[topo.representative[mesh.triangles(t, 0)]]];
-    return Vec3((turned[a][slot[topo.representative[mesh.triangles(t, 1)]]] - p)
-                    .cross(turned[a][slot[topo.representative[mesh.triangles(t, 2)]]] - p));
-  };
+    for (int k = 0; k < 3; ++k) on_reached[topo.representative[mesh.triangles(t, k)]] = 1;
+  std::vector<int> moving;
+  for (int v = 0; v < n; ++v)
+    if (on_reached[topo.representative[v]]) moving.push_back(v);
+  std::vector<Points> at(angles.size(), mesh.vertices);
   auto folded = [&] {
-    turn_all();
+    for (size_t a = 0; a < angles.size(); ++a)
+      for (int v : moving)
+        at[a].row(v) = turned(jaw, mesh.vertices.row(v).transpose(), weight[topo.representative[v]] * angles[a]).transpose();
     std::vector<Eigen::Index> out;
-    for (Eigen::Index t : reached) {
-      const Vec3 before = normal(t, 0);
-      if (before.squaredNorm() == 0) continue;
-      for (size_t a = 1; a <= angles.size(); ++a)
-        if (before.dot(normal(t, a)) <= 0) {
-          out.push_back(t);
-          break;
-        }
-    }
+    for (Eigen::Index t : reached)
+      if (std::any_of(at.begin(), at.end(), [&](const Points& x) { return turned_over(mesh, x, t); })) out.push_back(t);
     return out;
   };
   std::vector<Eigen::Index> folds = folded();
@@ -233,9 +222,8 @@ void turn_jaw(Points& x, const JawRig& jaw, double angle) {
   // Opening turns the chin down: about the axis R -> L, a positive turn
   // takes the front (up x axis) downwards.
   for (size_t i = 0; i < jaw.vertices.size(); ++i) {
-    const Eigen::AngleAxisd turn(jaw.weights[i] * angle, jaw.axis);
     const int v = jaw.vertices[i];
-    x.row(v) = (jaw.hinge_R + turn * (x.row(v).transpose() - jaw.hinge_R)).transpose();
+    x.row(v) = turned(jaw, x.row(v).transpose(), jaw.weights[i] * angle).transpose();
   }
 }
 

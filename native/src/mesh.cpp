@@ -107,4 +107,17 @@ std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices) 
   return out;
 }
 
+bool faces_back(const Points& rest, const Points& x, const Eigen::Vector3i& c) {
+  auto normal = [&](const Points& p) {
+    const Vec3 a = p.row(c[0]).transpose();
+    return Vec3((p.row(c[1]).transpose() - a).cross(p.row(c[2]).transpose() - a));
+  };
+  const Vec3 before = normal(rest);
+  return before.squaredNorm() > 0 && before.dot(normal(x)) <= 0;
+}
+
+bool turned_over(const Mesh& mesh, const Points& x, Eigen::Index t) {
+  return faces_back(mesh.vertices, x, mesh.triangles.row(t).transpose());
+}
+
 }  // namespace facerig

@@ -36,6 +36,12 @@ struct Mesh {
 // The positions of the given vertices (for point queries such as SpatialGrid).
 std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices);
 
+// Whether the triangle with corners c (rows of `rest` and `x`), not
+// degenerate at rest, faces the other way at x, or has no area there.
+bool faces_back(const Points& rest, const Points& x, const Eigen::Vector3i& c);
+// The same for triangle t of the mesh, at rest in mesh.vertices.
+bool turned_over(const Mesh& mesh, const Points& x, Eigen::Index t);
+
 // Checks what every stage relies on and throws InputError with the reason:
 // at least one triangle, indices in range, finite coordinates, no face
 // reaching absurdly far from the rest, UV/material arrays of matching size,
