@@ -19,6 +19,11 @@ constexpr double kPeakShare = 0.5;
 // Tips of protrusion peaks this far apart (x the samples' rms radius) are
 // different features, not one nose seen two ways.
 constexpr double kOtherFeature = 0.15;
+// A tip this near an open edge (x rms: at least an edge's length, as a
+// sample's nearest rim vertex can be, but no more than the most) lies on a
+// rim; a nose tip is a centimetre (0.1) or more from the nostrils' and eyes'
+// holes.
+constexpr double kRimReach = 0.03, kMostRimReach = 0.06;
 
 Vec3 row(const Mesh& m, int v) { return m.vertices.row(v).transpose(); }
 
@@ -41,21 +46,30 @@ struct Protrusion {
 // falls away least. A nose falls away in every direction by a centimetre or
 // more; the round back of the skull by millimetres; a rim (an open neck, the
 // edge of a face mask) has sectors with no surface at all and is rejected.
+// A rim whose sectors all hold surface (a neck cut on a slant, seen from
+// below: MakeHuman's head, once its vertices carry a little noise, scored it
+// above the nose) still has its tip on the open edge, and is rejected too.
 // `midline`: the samples near the mirror plane, where the tip must lie;
-// `grid`: all the samples.
-Protrusion protrusion(const std::vector<Vec3>& midline, const SpatialGrid& grid, const Vec3& d, double rms) {
+// `grid`: all the samples; `rim`: the skin's open-edge vertices, `rim_reach` as kRimReach.
+struct Surroundings {
+  const std::vector<Vec3>& midline;
+  const SpatialGrid& grid;
+  const SpatialGrid& rim;
+  double rim_reach;
+};
+Protrusion protrusion(const Surroundings& around, const Vec3& d, double rms) {
   Protrusion best;
   double top = -1e300;
-  for (const Vec3& p : midline)
+  for (const Vec3& p : around.midline)
     if (d.dot(p) > top) { top = d.dot(p); best.tip = p; }
-  if (top == -1e300) return best;
+  if (top == -1e300 || around.rim.nearest(best.tip, around.rim_reach) >= 0) return best;
   const Vec3 a = d.unitOrthogonal(), b = d.cross(a);
   constexpr int kSectors = 8;  // octant()
   std::vector<double> deficits[kSectors];
   std::vector<int> near;
-  grid.within(best.tip, 0.35 * rms, near);
+  around.grid.within(best.tip, 0.35 * rms, near);
   for (int i : near) {
-    const Vec3 q = grid.point(i) - best.tip;
+    const Vec3 q = around.grid.point(i) - best.tip;
     const double along = q.dot(d);
     const Vec3 side = q - along * d;
     const double lateral = side.norm();
@@ -83,12 +97,11 @@ struct Peak {
   Protrusion p;
   double coarse;  // the score at 10 degrees
 };
-std::vector<Peak> protrusion_peaks(const std::vector<Vec3>& midline, const SpatialGrid& grid, const Vec3& a,
-                                   const Vec3& b, double rms) {
+std::vector<Peak> protrusion_peaks(const Surroundings& around, const Vec3& a, const Vec3& b, double rms) {
   constexpr int kCoarse = 36;
   auto along = [&](double t) { return Vec3(std::cos(t) * a + std::sin(t) * b); };
   std::vector<Protrusion> coarse;
-  for (int k = 0; k < kCoarse; ++k) coarse.push_back(protrusion(midline, grid, along(2 * M_PI * k / kCoarse), rms));
+  for (int k = 0; k < kCoarse; ++k) coarse.push_back(protrusion(around, along(2 * M_PI * k / kCoarse), rms));
   double top = 0;
   for (const Protrusion& p : coarse) top = std::max(top, p.score);
   std::vector<Peak> peaks;
@@ -100,7 +113,7 @@ std::vector<Peak> protrusion_peaks(const std::vector<Vec3>& midline, const Spati
     Peak peak{along(2 * M_PI * k / kCoarse), coarse[static_cast<size_t>(k)], score};
     for (int j = -3; j <= 3; ++j) {
       const Vec3 d = along(2 * M_PI * k / kCoarse + j * M_PI / 72);
-      const Protrusion p = j ? protrusion(midline, grid, d, rms) : peak.p;
+      const Protrusion p = j ? protrusion(around, d, rms) : peak.p;
       if (p.score > peak.p.score) peak = {d, p, score};
     }
     peaks.push_back(peak);
@@ -278,7 +291,12 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     // refined, the nose scores 0.117). The front came out 22 degrees down
     // and the nose tip on the lips. (Twin peaks on one nose keep the first:
     // taking the better one turned some fronts by 1-2 degrees.)
-    const std::vector<Peak> peaks = protrusion_peaks(midline, near_tip, a, b, rms);
+    std::vector<Vec3> open_edge;
+    for (int v : all)
+      if (topo.boundary[v]) open_edge.push_back(row(mesh, v));
+    const double rim_reach = std::clamp(median_edge_length(mesh, topo, skin), kRimReach * rms, kMostRimReach * rms);
+    const SpatialGrid rim(open_edge, rim_reach);
+    const std::vector<Peak> peaks = protrusion_peaks({midline, near_tip, rim, rim_reach}, a, b, rms);
     Protrusion best;
     if (!peaks.empty()) {
       const Peak* chosen = &peaks.front();

@@ -285,6 +285,37 @@ TEST(MediaPipeFace, EyeCornersOnACoarseMask) {
   }
 }
 
+// The head with every vertex moved by Gaussian noise (seeded): sigma is a
+// share of its bounding box's diagonal, as a scan's noise would be.
+Mesh jittered(const Mesh& m, double share, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, share * (m.vertices.colwise().maxCoeff() - m.vertices.colwise().minCoeff()).norm());
+  Mesh out = m;
+  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
+    for (int k = 0; k < 3; ++k) out.vertices(i, k) += g(rng);
+  return out;
+}
+
+TEST(MakeHumanHead, ANeckCutOnASlantIsNotTakenForTheNose) {
+  // Seen from below, the slanted cut of the neck stands out of the surface
+  // around it in every direction, nearly as far as the nose does from the
+  // front. Noise of 0.03 % of the head's size (a fortieth of an edge) made
+  // it win: the front came out 23 degrees down, the nose tip on the neck
+  // and the eyes under the chin. A tip on an open edge is a rim.
+  FACERIG_REQUIRE_HEAD(kMakeHuman);
+  auto frame = [](const Mesh& m) {
+    const Topology t = build_topology(m, default_weld_tolerance(m));
+    return detect_frame(m, t, largest_part_mask(m, t), {});
+  };
+  const Mesh clean = *load_head(kMakeHuman);
+  const HeadFrame as_modelled = frame(clean);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const HeadFrame f = frame(jittered(clean, 3e-4, seed));
+    EXPECT_LT(angle_degrees(f.up, as_modelled.up), 5.0) << "seed " << seed << " up " << f.up.transpose();
+    EXPECT_LT((f.nose - as_modelled.nose).norm(), 0.05 * as_modelled.width) << "seed " << seed << " nose " << f.nose.transpose();
+  }
+}
+
 TEST(Landmarks, NamesRoundTrip) {
   for (int i = 0; i < kLandmarkCount; ++i) {
     const Landmark l = static_cast<Landmark>(i);

@@ -37,6 +37,7 @@ inline const Head kLee{"Lee Perry-Smith", "lee_perry_smith/lee_perry_smith.obj",
                        "lee_perry_smith/lee_perry_smith.landmarks.json"};
 inline const Head kMediaPipe{"MediaPipe canonical", "mediapipe_canonical/canonical_face_model.obj",
                              "mediapipe_canonical/canonical_face_model.landmarks.json"};
+inline const Head kMakeHuman{"MakeHuman base head", "makehuman/makehuman_head.obj", ""};
 
 // The mesh, read once; null when ../shared is not there.
 inline std::shared_ptr<const Mesh> load_head(const Head& h) {
