@@ -138,10 +138,14 @@ Points rows(const Points& all, const std::vector<int>& idx) {
   return p;
 }
 
-// The eyeball: the largest sphere-like part (RMS misfit under 5 % of its
-// radius, radius 0.3-0.9 of the corner distance) centred near where the
-// corners put the eye; with it every part inside that sphere (iris, cornea,
-// lens). Without one the centre sits a third of the corner distance behind
+// The eyeball: the largest sphere-like part (radius 0.3-0.9 of the corner
+// distance) centred near where the corners put the eye; with it every part
+// inside that sphere (iris, cornea, lens). Sphere-like is either modelled on
+// a sphere (RMS misfit under 2 % of the radius: ICT's 24-vertex eye patch,
+// whose sphere the lids were tuned to) or round at least a hemisphere
+// (concentration <= 0.6) within 15 %: a scan's noise (ICT's eyeballs jittered
+// by 0.1 % of the head's size misfit by 6 %) then still finds the eyeball,
+// where lash cards, which fit some sphere to 3-8 % there, do not pass. Without one the centre sits a third of the corner distance behind
 // the corners' midpoint and a little above it, radius 0.55 of the distance
 // (an adult's 12 mm eyeball in a 22 mm wide eye opening; ICT's eyes agree).
 void place_eyeball(Eyelid& lid, const Mesh& mesh, const std::vector<std::vector<int>>& parts,
@@ -151,23 +155,32 @@ void place_eyeball(Eyelid& lid, const Mesh& mesh, const std::vector<std::vector<
   lid.centre = guess;
   lid.radius = 0.55 * span;
   lid.centre_from = "estimated from the eye corners";
-  double best = 0;
+  double best = 0, misfit = 0;
+  size_t fitted = 0;
   for (size_t k = 0; k < parts.size(); ++k) {
     if (parts[k].size() < 20 || skin[parts[k].front()]) continue;
     const Sphere s = fit_sphere(rows(mesh.vertices, parts[k]));
-    if (s.radius < 0.3 * span || s.radius > 0.9 * span || s.rms_error > 0.05 * s.radius) continue;
+    const bool modelled = s.rms_error <= 0.02 * s.radius;
+    const bool round = s.rms_error <= 0.15 * s.radius && s.concentration <= 0.6;
+    if (s.radius < 0.3 * span || s.radius > 0.9 * span || !(modelled || round)) continue;
     if ((s.centre - guess).norm() > 0.5 * span || s.radius <= best) continue;
     best = s.radius;
+    misfit = s.rms_error;
+    fitted = k;
     lid.centre = s.centre;
     lid.radius = s.radius;
     lid.centre_from = kFitted;
   }
   if (best == 0) return;  // a guessed sphere says nothing about which parts are the eye
+  // Inside: within a tenth of the radius beyond it, or three misfits where
+  // noise scatters the parts' vertices further (the fitted part is the eye
+  // whatever its noise).
+  const double reach = std::max(1.1 * lid.radius, lid.radius + 3 * misfit);
   for (size_t k = 0; k < parts.size(); ++k) {
     if (parts[k].empty() || skin[parts[k].front()]) continue;
     bool inside = true;
-    for (int v : parts[k]) inside &= (mesh.vertices.row(v).transpose() - lid.centre).norm() <= 1.1 * lid.radius;
-    if (inside) lid.eyeball_parts.push_back(static_cast<int>(k));
+    for (int v : parts[k]) inside &= (mesh.vertices.row(v).transpose() - lid.centre).norm() <= reach;
+    if (inside || k == fitted) lid.eyeball_parts.push_back(static_cast<int>(k));
   }
 }
 

@@ -21,7 +21,10 @@ Sphere fit_sphere(const Points& p) {
   const double r2 = x(3) + s.centre.squaredNorm();
   if (!(r2 > 0)) return s;
   s.radius = std::sqrt(r2);
-  s.rms_error = std::sqrt(((p.rowwise() - s.centre.transpose()).rowwise().norm().array() - s.radius).square().mean());
+  const Points offsets = p.rowwise() - s.centre.transpose();
+  const Eigen::ArrayXd distance = offsets.rowwise().norm().array();
+  s.rms_error = std::sqrt((distance - s.radius).square().mean());
+  s.concentration = (offsets.array().colwise() / distance.max(1e-300)).colwise().mean().matrix().norm();
   return s;
 }
 

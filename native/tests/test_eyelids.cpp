@@ -2,6 +2,8 @@
 // eyeball (a separate part), as film heads and the sample head have it.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "facerig/eyelids.hpp"
 #include "facerig/sphere_fit.hpp"
 #include "test_meshes.hpp"
@@ -67,6 +69,77 @@ TEST(SphereFit, ExactOnASphereAndRefusesTooFewPoints) {
   EXPECT_NEAR(fit.radius, 2.5, 1e-9);
   EXPECT_LT(fit.rms_error, 1e-9);
   EXPECT_EQ(fit_sphere(s.vertices.topRows(3)).radius, 0.0);
+}
+
+TEST(SphereFit, ConcentrationSaysHowFarRoundTheSphereThePointsGo) {
+  const Mesh s = icosphere(2.0, 3, Vec3(1, 0, 0));
+  EXPECT_LT(fit_sphere(s.vertices).concentration, 0.05);
+  std::vector<int> front, cap;
+  for (Eigen::Index i = 0; i < s.vertices.rows(); ++i) {
+    if (s.vertices(i, 2) >= 0) front.push_back(static_cast<int>(i));
+    if (s.vertices(i, 2) >= 1.8) cap.push_back(static_cast<int>(i));
+  }
+  auto rows = [&](const std::vector<int>& idx) {
+    Points p(static_cast<Eigen::Index>(idx.size()), 3);
+    for (size_t k = 0; k < idx.size(); ++k) p.row(static_cast<Eigen::Index>(k)) = s.vertices.row(idx[k]);
+    return p;
+  };
+  EXPECT_NEAR(fit_sphere(rows(front)).concentration, 0.5, 0.05);
+  EXPECT_GT(fit_sphere(rows(cap)).concentration, 0.9);
+}
+
+// Every vertex of `part` (a part of e's mesh round `centre`) moved along its
+// direction from the centre by Gaussian noise of `share` of its distance.
+void jitter_radially(Eye& e, int part, const Vec3& centre, double share, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, share);
+  for (Eigen::Index v = 0; v < e.mesh.vertices.rows(); ++v)
+    if (e.topo.part[v] == part) {
+      const Vec3 p = e.mesh.vertices.row(v).transpose();
+      e.mesh.vertices.row(v) = (centre + (p - centre) * (1 + g(rng))).transpose();
+    }
+}
+
+TEST(Eyelids, ANoisyEyeballIsStillThePivotAndALashCardIsNot) {
+  // A scan's noise (ICT's eyeballs jittered by 0.1 % of the head's size)
+  // misfits the eyeball's sphere by 6 % of its radius; a lash card curved
+  // over the upper lid fitted some larger sphere to 3-8 %, and became the
+  // pivot, 1.6 cm off on ICT 7000. The card here curves on a sphere of
+  // radius 1.6 round a point near the eye, with 3 % noise.
+  Eye e = eye();
+  const Mesh ball = icosphere(1.6, 3, Vec3(0, 0.2, 0.2));
+  std::vector<Vec3> v;
+  std::vector<Eigen::Vector3i> t;
+  for (Eigen::Index i = 0; i < ball.vertices.rows(); ++i) v.push_back(ball.vertices.row(i).transpose());
+  const Vec3 way = Vec3(0, 0.6, 0.8);
+  for (Eigen::Index i = 0; i < ball.triangles.rows(); ++i) {
+    const Eigen::Vector3i c = ball.triangles.row(i).transpose();
+    const Vec3 d = ((v[c[0]] + v[c[1]] + v[c[2]]) / 3 - Vec3(0, 0.2, 0.2)).normalized();
+    if (d.dot(way) > std::cos(25 * M_PI / 180)) t.push_back(c);
+  }
+  // (only the cap's own vertices: unused ones would each be a part)
+  std::vector<int> index(v.size(), -1);
+  std::vector<Vec3> used;
+  for (Eigen::Vector3i& c : t)
+    for (int k = 0; k < 3; ++k) {
+      if (index[c[k]] < 0) {
+        index[c[k]] = static_cast<int>(used.size());
+        used.push_back(v[c[k]]);
+      }
+      c[k] = index[c[k]];
+    }
+  Mesh with_card = combine(e.mesh, make_mesh(used, t));
+  e.mesh = std::move(with_card);
+  e.topo = build_topology(e.mesh, 1e-9);
+  e.skin = largest_part_mask(e.mesh, e.topo);
+  const int eyeball = e.topo.part[e.eyeball_first];
+  jitter_radially(e, eyeball, Vec3::Zero(), 0.06, 1);
+  jitter_radially(e, e.topo.part[e.mesh.vertices.rows() - 1], Vec3(0, 0.2, 0.2), 0.03, 2);
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  EXPECT_EQ(lid.centre_from, "eyeball part");
+  EXPECT_LT(lid.centre.norm(), 0.05) << lid.centre.transpose();
+  EXPECT_NEAR(lid.radius, 1.0, 0.05);
+  EXPECT_EQ(lid.eyeball_parts, std::vector<int>{eyeball});
 }
 
 TEST(Eyelids, PivotIsTheEyeballAndTheRimsBoundTheOpening) {
