@@ -107,11 +107,17 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
     if (std::abs(frame.local(p).x()) <= 1e-9 * frame.width) q -= frame.left.dot(q - frame.nose) * frame.left;
     return q;
   };
+  // On a mesh whose triangles are larger than a muscle is long both ends can
+  // snap to one vertex (and a muscle with no length has no field): a muscle
+  // that snapping would shorten below a fifth of its length keeps the ends the
+  // landmarks gave it.
   for (LinearMuscle& m : rig.muscles.linear) {
     const double length = (m.insertion - m.origin).norm();
-    m.origin = snap(m.origin);
-    m.insertion = snap(m.insertion);
-    const double scale = (m.insertion - m.origin).norm() / length;
+    const Vec3 origin = snap(m.origin), insertion = snap(m.insertion);
+    const double scale = (insertion - origin).norm() / length;
+    if (!(scale >= 0.2)) continue;
+    m.origin = origin;
+    m.insertion = insertion;
     m.falloff_start *= scale;
     m.falloff_end *= scale;
   }

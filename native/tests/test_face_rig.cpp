@@ -68,6 +68,17 @@ TEST(FaceRig, EvaluateIsSparseAdditiveAndDeterministic) {
   EXPECT_THROW(evaluate(rig, b.mesh.vertices.topRows(10), p), InputError);
 }
 
+TEST(FaceRig, OnACoarseMeshMusclesShorterThanItsTrianglesKeepTheirLength) {
+  // A low-poly head (edges of a third of the face's width here): both ends
+  // of a short muscle can lie nearest the same skin vertex. Snapped there,
+  // the muscle had no length and the whole rig failed to build.
+  const Mesh coarse = icosphere(8.0, 1);
+  const FaceRig rig = build_face_rig(coarse, ball_face_landmarks(), ball_face_frame());
+  EXPECT_EQ(rig.muscle_names().size(), 36u);
+  for (const LinearMuscle& m : rig.muscles.muscles.linear)
+    EXPECT_GT((m.insertion - m.origin).norm(), 0.01 * ball_face_frame().width) << m.name;
+}
+
 TEST(FaceRig, SeparatePartsOnTheSkinFollowIt) {
   const Ball b = ball();
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
