@@ -316,6 +316,24 @@ TEST(MakeHumanHead, ANeckCutOnASlantIsNotTakenForTheNose) {
   }
 }
 
+TEST(MediaPipeFace, MouthCornersUnderALittleNoise) {
+  // The mask's closed lips fold least in the middle: jittered by 0.03 % of
+  // its size (a hundredth of an edge), the mouth line came in two halves,
+  // neither crossing the midline, and a fold under the nose that did was
+  // taken for it: the corners 44-47 % IOD off (2 of these 20 seeds). One
+  // vertex along this mask's lips is 8-12 % IOD.
+  FACERIG_REQUIRE_HEAD(kMediaPipe);
+  const Reference ref = load_reference(kMediaPipe);
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const Detection d = detect_landmarks(jittered(*load_head(kMediaPipe), 3e-4, seed));
+    for (Landmark l : {Landmark::mouth_corner_L, Landmark::mouth_corner_R}) {
+      const LandmarkPoint& p = d.landmarks[l];
+      ASSERT_TRUE(p.found) << landmark_name(l) << ": " << p.reason;
+      EXPECT_LT((p.position - *ref[l]).norm() / ref.iod(), 0.15) << landmark_name(l) << " seed " << seed;
+    }
+  }
+}
+
 TEST(Landmarks, NamesRoundTrip) {
   for (int i = 0; i < kLandmarkCount; ++i) {
     const Landmark l = static_cast<Landmark>(i);
