@@ -21,8 +21,12 @@ inter-ocular distance (IOD, outer eye corners):
                ICT's neutral) symmetric presets move mirror vertices alike
                (<= 1 % IOD; vertices without a mirror vertex within 0.5 %
                IOD are left out)
+With --jitter S every vertex first moves by Gaussian noise of S times the
+head's bounding box diagonal (seeded by --seed; copies of one position alike),
+as a scan's noise would. A head the rig refuses (facerig_native.InputError)
+fails a check of its own, "build", and the others still run.
 Prints one line per head and check; exits 1 when any check fails (2 on bad
-arguments). The same functions back blender_tests/test_rig_checks.py.
+arguments). The same functions back blender_tests/test_rig.py.
 """
 import argparse
 import json
@@ -48,14 +52,27 @@ def native():
     return facerig_native
 
 
+def jittered(vertices, share, seed):
+    """(V, 3) positions -> the same moved by Gaussian noise of sigma `share`
+    of their bounding box's diagonal, seeded: a scan's noise. Copies of one
+    position (seams, welded shells) move alike, so the surface stays closed
+    where it was."""
+    v = np.asarray(vertices, float)
+    size = float(np.linalg.norm(v.max(axis=0) - v.min(axis=0)))
+    # the weld's own tolerance (topology.cpp: 1e-7 of the size)
+    _, position = np.unique(np.round(v / (1e-7 * size)), axis=0, return_inverse=True)
+    noise = np.random.default_rng(seed).normal(0.0, share * size, (int(position.max()) + 1, 3))
+    return v + noise[position.ravel()]
+
+
 class Head:
     """A head with its landmarks and rig: everything the checks look at."""
 
-    def __init__(self, path, presets_path=PRESETS):
+    def __init__(self, path, presets_path=PRESETS, jitter=0.0, seed=1):
         fn = native()
         m = fn.read_obj(path, load_images=True)
         self.name = os.path.basename(path)
-        self.rest = m["vertices"]
+        self.rest = jittered(m["vertices"], jitter, seed) if jitter else m["vertices"]
         self.triangles = m["triangles"]
         self.detection = fn.detect_landmarks(self.rest, self.triangles, uvs=m.get("corner_uvs"),
                                              triangle_materials=m["triangle_material"], images=m.get("images"))
@@ -342,6 +359,10 @@ def main(argv=None):
     ap.add_argument("--presets", default=PRESETS)
     ap.add_argument("--symmetric", action="store_true", help="also check mirror symmetry (symmetric heads only)")
     ap.add_argument("--json", help="write the results here")
+    ap.add_argument("--jitter", type=float, default=0.0,
+                    help="first move every vertex by Gaussian noise of this share of the head's size "
+                         "(bounding box diagonal; e.g. 0.0003), as a scan's noise")
+    ap.add_argument("--seed", type=int, default=1, help="the jitter's random seed")
     args = ap.parse_args(argv)
     paths = list(args.heads)
     if args.ict_seeds:
@@ -355,11 +376,16 @@ def main(argv=None):
         return 2
     failed, report = 0, []
     for path in paths:
-        head = Head(path, args.presets)
-        for r in run_checks(head, args.symmetric):
+        try:
+            head = Head(path, args.presets, args.jitter, args.seed)
+            name, results = head.name, run_checks(head, args.symmetric)
+        except native().InputError as e:
+            # a head the rig refuses is a failure of its own; the others still run
+            name, results = os.path.basename(path), [Result("build", False, 0, "no rig: %s" % e)]
+        for r in results:
             failed += not r.passed
-            print("%-28s %-10s %-4s %s" % (head.name[:28], r.check, "ok" if r.passed else "FAIL", r.detail))
-            report.append({"head": head.name, "check": r.check, "passed": r.passed, "value": r.value,
+            print("%-28s %-10s %-4s %s" % (name[:28], r.check, "ok" if r.passed else "FAIL", r.detail))
+            report.append({"head": name, "check": r.check, "passed": r.passed, "value": r.value,
                            "detail": r.detail})
     print("rig_checks: %d of %d checks failed" % (failed, len(report)))
     if args.json:
