@@ -291,10 +291,18 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     // refined, the nose scores 0.117). The front came out 22 degrees down
     // and the nose tip on the lips. (Twin peaks on one nose keep the first:
     // taking the better one turned some fronts by 1-2 degrees.)
+    // The open edge's vertices, and its edges' median length (the whole
+    // skin's median took a third of the frame's time on a 2M-vertex scan).
     std::vector<Vec3> open_edge;
-    for (int v : all)
-      if (topo.boundary[v]) open_edge.push_back(row(mesh, v));
-    const double rim_reach = std::clamp(median_edge_length(mesh, topo, skin), kRimReach * rms, kMostRimReach * rms);
+    std::vector<double> steps;
+    for (int v : all) {
+      if (!topo.boundary[v]) continue;
+      open_edge.push_back(row(mesh, v));
+      topo.for_each_neighbour(v, [&](int j) {
+        if (topo.boundary[j] && j > v) steps.push_back((row(mesh, v) - row(mesh, j)).norm());
+      });
+    }
+    const double rim_reach = std::clamp(steps.empty() ? 0.0 : median(steps), kRimReach * rms, kMostRimReach * rms);
     const SpatialGrid rim(open_edge, rim_reach);
     const std::vector<Peak> peaks = protrusion_peaks({midline, near_tip, rim, rim_reach}, a, b, rms);
     Protrusion best;
