@@ -14,7 +14,8 @@ inter-ocular distance (IOD, outer eye corners):
   anger        both inner brows go down and towards the midline
   disgust      the upper lip centre and both nose wings rise
   blink        each eye with an opening closes: largest gap between the lids'
-               rims <= 1 % IOD, and no lid vertex ends inside the eyeball
+               rims <= 1 % IOD, and no lid vertex ends inside the eyeball;
+               an eye with a fitted eyeball part but no opening found fails
   still        back of the head, ears and neck move < 0.1 % IOD in every preset
   no_flip      no skin triangle turns over in any preset
   symmetry     (only with --symmetric, for a mirror-symmetric head such as
@@ -201,11 +202,16 @@ def check_disgust(h):
 
 def check_blink(h):
     closed = h.pose("blink")
-    gaps, inside, notes = [], 0, []
+    gaps, inside, notes, lost = [], 0, [], 0
     for side in "LR":
         lid = h.rig.eyelid(side)
         if len(lid["vertices"]) == 0:
             notes.append("%s: %s" % (side, lid["note"]))
+            # an eyeball behind lids with no opening found: on every head
+            # checked such an eye is open, and it would never blink
+            if lid["centre_from"] == "eyeball part":
+                lost += 1
+                notes[-1] += " (but an eyeball part sits behind the lids: FAIL)"
             continue
         gaps.append(100.0 * h.rig.eyelid_gap(closed, side) / h.iod)
         centre, radius = np.asarray(lid["centre"], float), lid["radius"]
@@ -214,9 +220,9 @@ def check_blink(h):
         was_out = np.linalg.norm(h.rest[v] - centre, axis=1) > radius
         inside += int(np.sum(np.linalg.norm(closed[v][was_out] - centre, axis=1) < radius))
     if not gaps:
-        return Result("blink", True, None, "; ".join(notes) or "no eyes")
+        return Result("blink", not lost, None, "; ".join(notes) or "no eyes")
     worst = max(gaps)
-    return Result("blink", worst <= 1.0 and inside == 0, worst,
+    return Result("blink", worst <= 1.0 and inside == 0 and not lost, worst,
                   "gap %s %% IOD, %d lid vertices inside the eyeball%s" % (
                       "/".join("%.2f" % g for g in gaps), inside, ("; " + "; ".join(notes)) if notes else ""))
 
@@ -346,14 +352,18 @@ def ict_heads(shared, seeds, out_dir):
 
 
 def seed_range(text):
-    a, _, b = text.partition("-")
-    return list(range(int(a), int(b or a) + 1))
+    """'7000-7004' or '7000-7004,7100,7200-7203' -> the seeds, in order."""
+    seeds = []
+    for part in text.split(","):
+        a, _, b = part.partition("-")
+        seeds += range(int(a), int(b or a) + 1)
+    return seeds
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("heads", nargs="*", help="OBJ files")
-    ap.add_argument("--ict-seeds", type=seed_range, default=[], help="e.g. 7000-7004: random ICT identities")
+    ap.add_argument("--ict-seeds", type=seed_range, default=[], help="e.g. 7000-7004 or 7000-7004,7100-7107: random ICT identities")
     ap.add_argument("--shared", default=os.path.normpath(os.path.join(REPO, "..", "shared")))
     ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "facerig_rig_checks"))
     ap.add_argument("--presets", default=PRESETS)
