@@ -58,6 +58,19 @@ class SharedHeadTest(unittest.TestCase):
                 self.assertIsNotNone(e, name)
                 self.assertLess(e, EAR_TOLERANCE, name)
 
+    def test_mouth_line_in_pieces(self):
+        # ICT 7607's mouth line folds in pieces along one line; the piece
+        # that crosses the midline alone put the left corner 12.5 % IOD
+        # inwards (and the lower lip centre 16.7 % off with it).
+        for obj_path, ref_path in helpers.ict_textured_heads((7607,)):
+            head = helpers.import_obj(obj_path)
+            found = helpers.world_landmarks(api.detect_landmarks(head), head)
+            errors = helpers.landmark_errors(found, helpers.reference_points(ref_path),
+                                             ("mouth_corner_L", "mouth_corner_R"))
+            helpers.print_errors(obj_path, errors)
+            for name, e in errors.items():
+                self.assertIsNotNone(e, name)
+                self.assertLess(e, 0.08, name)
 
 if __name__ == "__main__":
     unittest.main()

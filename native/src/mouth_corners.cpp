@@ -1,6 +1,6 @@
 // Mouth corners: the ends of the mouth line. The line where the lips meet is
-// a concave fold crossing the midline below the nose; its cluster's extremes
-// along the left axis are the corners.
+// a concave fold crossing the midline below the nose; its clusters'
+// extremes along the left axis are the corners.
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -13,12 +13,14 @@ void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
   const auto& o = ctx.options;
   const FeatureSearch s = search_front(ctx, 0.0, o.mouth_seed_y, o.mouth_radius, o.candidate_quantile);
   // The mouth line crosses the midline; folds beside it (nasolabial, chin)
-  // do not. Where its middle folds too little (a coarse mask's closed lips,
-  // under a little noise) it comes in two halves, one each side at one
-  // height, their inner ends no further apart than a slit's gap: those
-  // together are the line. (The mask, jittered by 0.03 % of its size, lost
-  // its middle vertex, and the corners went to a fold under the nose, 44 %
-  // IOD away.)
+  // do not. It is the crossing cluster with the clusters along its line, as
+  // an eye's slit is: the crossing piece alone put ICT 7607's left corner
+  // 12.5 % IOD inwards and 7821's 16.5 %. Where its middle folds too little
+  // (a coarse mask's closed lips, under a little noise) it comes in two
+  // halves, one each side at one height, their inner ends no further apart
+  // than a slit's gap: those together are the line. (The mask, jittered by
+  // 0.03 % of its size, lost its middle vertex, and the corners went to a
+  // fold under the nose, 44 % IOD away.)
   struct Extent {
     double lo = 1e300, hi = -1e300, bottom = 1e300, top = -1e300, inner = 1e300;
   };
@@ -37,7 +39,7 @@ void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
   for (size_t i = 0; i < s.clusters.size() && mouth.empty(); ++i) {
     const Extent a = extent(s.clusters[i]);
     if (a.inner < 0.03 * ctx.unit()) {
-      mouth = s.clusters[i].members;
+      mouth = slit_from(ctx, s.region, s.clusters, i);
       break;
     }
     for (size_t j = i + 1; j < s.clusters.size() && mouth.empty(); ++j) {

@@ -141,9 +141,14 @@ std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region
     const Span s = span_of(ctx, clusters[i].members);
     if (s.hi - s.lo > best_width) { best_width = s.hi - s.lo; best = i; }
   }
-  std::vector<int> slit = clusters[best].members;
+  return slit_from(ctx, region, clusters, best);
+}
+
+std::vector<int> slit_from(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters,
+                           size_t start) {
+  std::vector<int> slit = clusters[start].members;
   std::vector<char> used(clusters.size(), 0);
-  used[best] = 1;
+  used[start] = 1;
   const double band = ctx.options.slit_band * ctx.unit();
   const double gap = std::max(ctx.options.slit_gap * ctx.unit(), ctx.options.slit_gap_edges * median_edge(ctx, region));
   for (bool grew = true; grew;) {

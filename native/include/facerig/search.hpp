@@ -54,6 +54,9 @@ std::vector<Cluster> cluster_in_region(const SearchContext& ctx, const GrownRegi
 // allowed between pieces grows to a few of its edges, since a slit's flat
 // middle there has no vertex that folds at all.
 std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters);
+// The same slit grown from clusters[start] whatever its width.
+std::vector<int> slit_from(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters,
+                           size_t start);
 // Least-squares line y = a + b x through the members (frame-local); the
 // level line through their mean height for fewer than 3.
 Eigen::Vector2d fit_line(const SearchContext& ctx, const std::vector<int>& members);
