@@ -143,9 +143,10 @@ Points rows(const Points& all, const std::vector<int>& idx) {
 // inside that sphere (iris, cornea, lens). Sphere-like is either modelled on
 // a sphere (RMS misfit under 2 % of the radius: ICT's 24-vertex eye patch,
 // whose sphere the lids were tuned to) or round at least a hemisphere
-// (concentration <= 0.6) within 15 %: a scan's noise (ICT's eyeballs jittered
-// by 0.1 % of the head's size misfit by 6 %) then still finds the eyeball,
-// where lash cards, which fit some sphere to 3-8 % there, do not pass. Without one the centre sits a third of the corner distance behind
+// (concentration <= 0.6) within 15 %: a scan's noise (ICT's eyeballs
+// jittered by 0.1 % of the head's size misfit by 6 %) then still finds the
+// eyeball, where lash cards, which fit some sphere to 3-8 % there, do not
+// pass. Without one the centre sits a third of the corner distance behind
 // the corners' midpoint and a little above it, radius 0.55 of the distance
 // (an adult's 12 mm eyeball in a 22 mm wide eye opening; ICT's eyes agree).
 void place_eyeball(Eyelid& lid, const Mesh& mesh, const std::vector<std::vector<int>>& parts,

@@ -3,6 +3,7 @@
 // extremes along the left axis are the corners.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "facerig/features.hpp"
@@ -34,7 +35,7 @@ void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
     }
     return e;
   };
-  const double gap = std::max(o.slit_gap * ctx.unit(), o.slit_gap_edges * median_edge(ctx, s.region));
+  std::optional<double> gap;  // (only where the halves are looked for)
   std::vector<int> mouth;
   for (size_t i = 0; i < s.clusters.size() && mouth.empty(); ++i) {
     const Extent a = extent(s.clusters[i]);
@@ -45,7 +46,9 @@ void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
     for (size_t j = i + 1; j < s.clusters.size() && mouth.empty(); ++j) {
       const Extent b = extent(s.clusters[j]);
       const bool halves = (a.hi < 0) != (b.hi < 0) && a.lo * a.hi > 0 && b.lo * b.hi > 0;
-      if (!halves || a.inner + b.inner > gap || a.bottom > b.top || b.bottom > a.top) continue;
+      if (!halves || a.bottom > b.top || b.bottom > a.top) continue;
+      if (!gap) gap = slit_gap(ctx, s.region);
+      if (a.inner + b.inner > *gap) continue;
       mouth = s.clusters[i].members;
       mouth.insert(mouth.end(), s.clusters[j].members.begin(), s.clusters[j].members.end());
     }

@@ -133,6 +133,10 @@ Eigen::Vector2d slit_line(const SearchContext& ctx, const std::vector<int>& slit
 
 }  // namespace
 
+double slit_gap(const SearchContext& ctx, const GrownRegion& region) {
+  return std::max(ctx.options.slit_gap * ctx.unit(), ctx.options.slit_gap_edges * median_edge(ctx, region));
+}
+
 std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters) {
   if (clusters.empty()) return {};
   size_t best = 0;
@@ -150,7 +154,7 @@ std::vector<int> slit_from(const SearchContext& ctx, const GrownRegion& region, 
   std::vector<char> used(clusters.size(), 0);
   used[start] = 1;
   const double band = ctx.options.slit_band * ctx.unit();
-  const double gap = std::max(ctx.options.slit_gap * ctx.unit(), ctx.options.slit_gap_edges * median_edge(ctx, region));
+  const double gap = slit_gap(ctx, region);
   for (bool grew = true; grew;) {
     grew = false;
     const Span s = span_of(ctx, slit);

@@ -57,6 +57,9 @@ std::vector<int> widest_slit(const SearchContext& ctx, const GrownRegion& region
 // The same slit grown from clusters[start] whatever its width.
 std::vector<int> slit_from(const SearchContext& ctx, const GrownRegion& region, const std::vector<Cluster>& clusters,
                            size_t start);
+// How far apart along the left axis a slit's pieces may lie (see
+// GeometricOptions::slit_gap and slit_gap_edges).
+double slit_gap(const SearchContext& ctx, const GrownRegion& region);
 // Least-squares line y = a + b x through the members (frame-local); the
 // level line through their mean height for fewer than 3.
 Eigen::Vector2d fit_line(const SearchContext& ctx, const std::vector<int>& members);
