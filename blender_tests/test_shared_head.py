@@ -1,6 +1,8 @@
 """Detection on a real scan from ../shared (skipped when ../shared is absent)."""
 import unittest
 
+import bpy
+
 import helpers
 from facerig import api
 
@@ -71,6 +73,35 @@ class SharedHeadTest(unittest.TestCase):
             for name, e in errors.items():
                 self.assertIsNotNone(e, name)
                 self.assertLess(e, 0.08, name)
+
+    def detect_decimated(self, obj_path, ratio):
+        """The head imported, decimated to `ratio` of its triangles (Blender's
+        Decimate, collapse, applied) and detected: world landmarks."""
+        helpers.fresh_scene()
+        head = helpers.import_obj(obj_path)
+        decimate = head.modifiers.new("decimate", 'DECIMATE')
+        decimate.ratio = ratio
+        decimate.use_collapse_triangulate = True
+        bpy.ops.object.modifier_apply(modifier=decimate.name)
+        return helpers.world_landmarks(api.detect_landmarks(head), head)
+
+    def test_decimated_heads_keep_their_eye_corners(self):
+        # Decimated, an eye's margins fold in short pieces, the upper ones
+        # above the lower, and the straight slit through the widest joined
+        # none of them: outer corners 12.6 % IOD in on the sample head at a
+        # quarter, 18.5 % on ICT 1000 at a quarter, 16.2 % on ICT 1004 at a half.
+        sample_obj, sample_ref = helpers.sample_head()
+        (ict_1000, ref_1000), (ict_1004, ref_1004) = helpers.ict_textured_heads((1000, 1004))
+        corners = ("eye_outer_L", "eye_outer_R", "eye_inner_L", "eye_inner_R")
+        for obj_path, ref_path, ratio in ((sample_obj, sample_ref, 0.25), (ict_1000, ref_1000, 0.25),
+                                          (ict_1004, ref_1004, 0.5)):
+            found = self.detect_decimated(obj_path, ratio)
+            errors = helpers.landmark_errors(found, helpers.reference_points(ref_path), corners)
+            helpers.print_errors("%s at %g" % (obj_path, ratio), errors)
+            for name, e in errors.items():
+                self.assertIsNotNone(e, name)
+                self.assertLess(e, 0.08, "%s at %g: %s" % (obj_path, ratio, name))
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -1,11 +1,14 @@
 // Eye corners: the two ends of the eye opening. The opening (lid margins,
 // or the slit of a closed eye) is where the surface folds fastest around the
-// eye seed; the widest horizontal run of such clusters is the opening and its
-// extremes along the left axis, near its mid-line, are the inner and outer
-// corners.
+// eye seed; the widest horizontal run of such clusters, with the pieces round
+// its ring, is the opening and its extremes along the left axis, near its
+// mid-line, are the inner and outer corners.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "facerig/features.hpp"
+#include "facerig/spatial_grid.hpp"
 
 namespace facerig {
 namespace {
@@ -26,6 +29,49 @@ std::vector<int> near_mid_line(const SearchContext& ctx, const std::vector<int>&
   return out.empty() ? slit : out;
 }
 
+// How far (x the head's width) a piece's mean height may lie from the
+// opening's: the margins, not the brow or the cheek.
+constexpr double kRingReach = 0.06;
+
+// The slit joined with the other pieces round the opening's ring. On a
+// coarse or decimated mesh the margins fold in short pieces, the upper ones
+// above the lower, and a straight slit joins none of them (the sample head
+// decimated to a quarter: the outer corners 22.6 % IOD in, on the end of
+// the lower inner piece). A cluster whose nearest member lies within the
+// slit's gap of the opening so far, and whose mean height lies within
+// kRingReach of the opening's, is one of those pieces.
+std::vector<int> with_ring_pieces(const SearchContext& ctx, const FeatureSearch& s, std::vector<int> eye) {
+  const double gap = slit_gap(ctx, s.region), reach = kRingReach * ctx.unit();
+  auto mean_height = [&](const std::vector<int>& members) {
+    double sum = 0;
+    for (int v : members) sum += ctx.local(v).y();
+    return sum / double(members.size());
+  };
+  const double mid = mean_height(eye);
+  std::vector<char> taken(s.clusters.size(), 0);
+  for (size_t i = 0; i < s.clusters.size(); ++i)
+    taken[i] = std::abs(mean_height(s.clusters[i].members) - mid) > reach ||
+               std::find(eye.begin(), eye.end(), s.clusters[i].members.front()) != eye.end();
+  for (bool grew = true; grew;) {
+    grew = false;
+    std::vector<Vec3> at;
+    for (int v : eye) at.push_back(ctx.mesh.vertices.row(v).transpose());
+    const SpatialGrid opening(std::move(at), gap);
+    for (size_t i = 0; i < s.clusters.size(); ++i) {
+      if (taken[i]) continue;
+      const auto& members = s.clusters[i].members;
+      const bool near = std::any_of(members.begin(), members.end(), [&](int v) {
+        return opening.nearest(ctx.mesh.vertices.row(v).transpose(), gap) >= 0;
+      });
+      if (!near) continue;
+      eye.insert(eye.end(), members.begin(), members.end());
+      taken[i] = 1;
+      grew = true;
+    }
+  }
+  return eye;
+}
+
 }  // namespace
 
 void find_eye_corners(const SearchContext& ctx, Landmarks& out) {
@@ -38,7 +84,7 @@ void find_eye_corners(const SearchContext& ctx, Landmarks& out) {
       out[inner] = out[outer] = missing("no eye opening found near the eye seed");
       continue;
     }
-    const std::vector<int> eye = widest_slit(ctx, s.region, s.clusters);
+    const std::vector<int> eye = with_ring_pieces(ctx, s, widest_slit(ctx, s.region, s.clusters));
     trace(ctx, side > 0 ? "eye_L" : "eye_R", s.region, s.candidates, eye);
     const std::vector<int> ends = near_mid_line(ctx, eye, o.eye_corner_band * ctx.unit());
     int in = ends.front(), ou = in;
