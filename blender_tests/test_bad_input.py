@@ -476,30 +476,9 @@ def one_head_of_two(tolerance):
     return check
 
 
-def core_gets_it_wrong(check, why):
-    """A case the native core fails today (`why`): passes while the check
-    fails, and fails once it passes, so the mark comes off with the fix."""
-    def inverted(test, obj, summary, sample):
-        try:
-            check(test, obj, summary, sample)
-        except AssertionError as e:
-            print("    expected failure (%s): %s" % (why, str(e).splitlines()[0]))
-            return
-        test.fail("passes now: take core_gets_it_wrong off this case")
-    return inverted
-
-
 def _midpoint(a, b):
     return (a + b) / 2
 
-
-# Why the core fails a case today: Blender splits a hexagon with corners on
-# straight grid lines into slivers (389 on this head flatter than 1e-3, down
-# to 1e-7). Not established whether the slivers themselves or the change of
-# triangulation move the landmarks: detection does not use the cotangent
-# weights, and the quads split along their other diagonal alone move an
-# inner eye corner by 6 % IOD.
-_NGON_SLIVERS = "Blender's split of the hexagons makes slivers"
 
 # What Auto-rig face must give for each odd head: (case, make the object from
 # the sample, options, what its landmarks must be). A different split of the
@@ -507,7 +486,10 @@ _NGON_SLIVERS = "Blender's split of the hexagons makes slivers"
 # landmarks move with them.
 ODD_HEAD_CASES = (
     ("quads split along the other diagonal", _copy_with(_bmesh(_retriangulated_quads)), {}, like_clean(0.08)),
-    ("hexagons", _copy_with(_bmesh(_hexagons)), {}, core_gets_it_wrong(like_clean(0.08), _NGON_SLIVERS)),
+    # Blender splits a hexagon with corners on straight grid lines into
+    # slivers (389 on this head flatter than 1e-3); the eye's margins then
+    # folded in pieces the slit did not join (until session 14's ring pieces).
+    ("hexagons", _copy_with(_bmesh(_hexagons)), {}, like_clean(0.08)),
     ("object scale 1e-4", _copy_with(_object_scale(1e-4)), {}, like_clean(1e-9)),
     ("object scale 1e4", _copy_with(_object_scale(1e4)), {}, like_clean(1e-9)),
     ("mesh scaled 1e-4", _copy_with(_scale_vertices(1e-4)), {}, like_clean(1e-6, scale=1e-4)),
