@@ -363,7 +363,8 @@ def seed_range(text):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("heads", nargs="*", help="OBJ files")
-    ap.add_argument("--ict-seeds", type=seed_range, default=[], help="e.g. 7000-7004 or 7000-7004,7100-7107: random ICT identities")
+    ap.add_argument("--ict-seeds", type=seed_range, default=[],
+                    help="e.g. 7000-7004 or 7000-7004,7100-7107: random ICT identities")
     ap.add_argument("--shared", default=os.path.normpath(os.path.join(REPO, "..", "shared")))
     ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "facerig_rig_checks"))
     ap.add_argument("--presets", default=PRESETS)

@@ -35,16 +35,18 @@ void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
     }
     return e;
   };
+  std::vector<Extent> extents;
+  for (const Cluster& c : s.clusters) extents.push_back(extent(c));
   std::optional<double> gap;  // (only where the halves are looked for)
   std::vector<int> mouth;
   for (size_t i = 0; i < s.clusters.size() && mouth.empty(); ++i) {
-    const Extent a = extent(s.clusters[i]);
+    const Extent& a = extents[i];
     if (a.inner < 0.03 * ctx.unit()) {
       mouth = slit_from(ctx, s.region, s.clusters, i);
       break;
     }
     for (size_t j = i + 1; j < s.clusters.size() && mouth.empty(); ++j) {
-      const Extent b = extent(s.clusters[j]);
+      const Extent& b = extents[j];
       const bool halves = (a.hi < 0) != (b.hi < 0) && a.lo * a.hi > 0 && b.lo * b.hi > 0;
       if (!halves || a.bottom > b.top || b.bottom > a.top) continue;
       if (!gap) gap = slit_gap(ctx, s.region);
