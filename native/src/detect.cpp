@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "facerig/denoise.hpp"
 #include "facerig/features.hpp"
 #include "facerig/landmarks.hpp"
 #include "facerig/texture_landmarks.hpp"
@@ -85,23 +86,57 @@ std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, con
   return seen;
 }
 
-SurfaceAnalysis analyse_surface(const Mesh& mesh, const FrameOptions& options, Timings* timings) {
+namespace {
+
+// The frame and the visible skin, for a surface whose topology and fields are there.
+void find_skin_and_frame(SurfaceAnalysis& a, const Mesh& mesh, const FrameOptions& options, Timings* timings) {
   Stopwatch clock;
-  auto lap = [&](const char* stage) {
-    if (timings) timings->emplace_back(stage, clock.lap());
-  };
-  SurfaceAnalysis a;
-  a.topology = build_topology(mesh, default_weld_tolerance(mesh));
-  lap("topology");
-  a.fields = compute_surface_fields(mesh, a.topology);
-  lap("curvature");
   Skin skin = detect_skin_and_frame(mesh, a.topology, options);
   a.skin = std::move(skin.mask);
   a.frame = skin.frame;
-  lap("frame");
+  if (timings) timings->emplace_back("frame", clock.lap());
   a.front = front_visible_skin(mesh, a.topology, a.skin, a.frame);
-  lap("visibility");
+  if (timings) timings->emplace_back("visibility", clock.lap());
+}
+
+// Landmarks found on a smoothed copy (denoise.hpp), put on the input: each
+// at the input's vertex nearest to where it was found, among its vertex's
+// part (smoothing slides vertices along the surface, so the copy's vertex
+// itself may lie an edge away on the input). One that sat on its vertex
+// takes that vertex's input position; one between vertices (the texture's)
+// keeps its place, within the noise of the input's surface.
+void put_on_input(Landmarks& landmarks, const Mesh& input, const Mesh& smoothed, const Topology& topo) {
+  for (LandmarkPoint& p : landmarks.points) {
+    if (!p.found || p.vertex < 0) continue;
+    const bool on_vertex = p.position == smoothed.vertices.row(p.vertex).transpose();
+    int nearest = p.vertex;
+    double best = (input.vertices.row(p.vertex).transpose() - p.position).squaredNorm();
+    for (int v = 0; v < topo.vertex_count(); ++v) {
+      if (topo.representative[v] != v || topo.part[v] != topo.part[p.vertex]) continue;
+      const double d = (input.vertices.row(v).transpose() - p.position).squaredNorm();
+      if (d < best) best = d, nearest = v;
+    }
+    p.vertex = nearest;
+    if (on_vertex) p.position = input.vertices.row(nearest).transpose();
+  }
+}
+
+}  // namespace
+
+SurfaceAnalysis analyse_surface(const Mesh& mesh, const FrameOptions& options, Timings* timings) {
+  Stopwatch clock;
+  SurfaceAnalysis a;
+  a.topology = build_topology(mesh, default_weld_tolerance(mesh));
+  if (timings) timings->emplace_back("topology", clock.lap());
+  a.fields = compute_surface_fields(mesh, a.topology);
+  if (timings) timings->emplace_back("curvature", clock.lap());
+  find_skin_and_frame(a, mesh, options, timings);
   return a;
+}
+
+int smoothing_rounds(double bending, const GeometricOptions& o) {
+  if (!(bending < o.noisy_below)) return 0;
+  return static_cast<int>(std::lround(bending < o.very_noisy_below ? o.denoise_rounds_strong : o.denoise_rounds));
 }
 
 namespace {
@@ -125,12 +160,28 @@ Landmarks find_geometric_landmarks(const Mesh& mesh, const SurfaceAnalysis& anal
   return out;
 }
 
-Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options, const std::vector<Texture>& textures) {
+Detection detect_landmarks(const Mesh& input, const DetectOptions& options, const std::vector<Texture>& textures) {
   Detection d;
-  Stopwatch total;
-  validate(mesh);
-  d.analysis = analyse_surface(mesh, options.frame, &d.timings_ms);
-  Stopwatch clock;
+  Stopwatch total, clock;
+  validate(input);
+  d.analysis.topology = build_topology(input, default_weld_tolerance(input));
+  d.timings_ms.emplace_back("topology", clock.lap());
+  d.analysis.fields = compute_surface_fields(input, d.analysis.topology);
+  d.timings_ms.emplace_back("curvature", clock.lap());
+  // A noisy surface is searched smoothed (denoise.hpp), and the landmarks
+  // are put back on the input's vertices at the end.
+  d.bending_correlation = bending_correlation(input, d.analysis.topology, d.analysis.fields.normals);
+  d.smoothing_rounds = smoothing_rounds(d.bending_correlation, options.geometric);
+  Mesh smoothed;
+  if (d.smoothing_rounds > 0) {
+    smoothed = input;
+    smoothed.vertices = taubin_smoothed(input, d.analysis.topology, d.smoothing_rounds);
+    d.analysis.fields = compute_surface_fields(smoothed, d.analysis.topology);
+  }
+  const Mesh& mesh = d.smoothing_rounds > 0 ? smoothed : input;
+  d.timings_ms.emplace_back("denoise", clock.lap());
+  find_skin_and_frame(d.analysis, mesh, options.frame, &d.timings_ms);
+  clock.lap();
   // (it refers to d.analysis, so it sees the levelled frame)
   const SearchContext ctx{mesh, d.analysis, options.geometric, &d.traces};
   // The first pass looks for the front of the face only; the ears (a tenth
@@ -159,6 +210,7 @@ Detection detect_landmarks(const Mesh& mesh, const DetectOptions& options, const
   d.timings_ms.emplace_back("colour", clock.lap());
   find_texture_landmarks(ctx, d.colours, options.texture_models, options.texture, d.landmarks);
   d.timings_ms.emplace_back("texture", clock.lap());
+  if (d.smoothing_rounds > 0) put_on_input(d.landmarks, input, smoothed, d.analysis.topology);
   d.timings_ms.emplace_back("total", total.lap());
   return d;
 }

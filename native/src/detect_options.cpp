@@ -36,6 +36,10 @@ const std::vector<std::pair<const char*, double GeometricOptions::*>>& geometric
       {"slit_gap_edges", &O::slit_gap_edges},
       {"face_lean_degrees", &O::face_lean_degrees},
       {"max_pitch_degrees", &O::max_pitch_degrees},
+      {"noisy_below", &O::noisy_below},
+      {"very_noisy_below", &O::very_noisy_below},
+      {"denoise_rounds", &O::denoise_rounds},
+      {"denoise_rounds_strong", &O::denoise_rounds_strong},
   };
   return fields;
 }

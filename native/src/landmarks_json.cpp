@@ -31,6 +31,7 @@ std::string detection_to_json(const Detection& d, const std::string& mesh_name, 
                 {"width", f.width}, {"height", f.height}, {"depth", f.depth},
                 {"symmetry_error", f.symmetry_error}, {"nose_prominence", f.nose_prominence},
                 {"up_from", f.up_from}, {"front_from", f.front_from}};
+  j["noise"] = {{"bending_correlation", d.bending_correlation}, {"smoothing_rounds", d.smoothing_rounds}};
   j["colour"] = d.colours.any() ? nlohmann::ordered_json(d.colours.source) : nlohmann::ordered_json(nullptr);
   auto& t = j["timings_ms"];
   for (const auto& [stage, ms] : d.timings_ms) t[stage] = ms;

@@ -286,14 +286,43 @@ TEST(MediaPipeFace, EyeCornersOnACoarseMask) {
 }
 
 // The head with every vertex moved by Gaussian noise (seeded): sigma is a
-// share of its bounding box's diagonal, as a scan's noise would be.
+// share of its bounding box's diagonal, as a scan's noise would be. Copies
+// of a position (UV seams) move as the first of them does, so the surface
+// stays closed.
 Mesh jittered(const Mesh& m, double share, unsigned seed) {
+  const Topology t = build_topology(m, default_weld_tolerance(m));
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0.0, share * (m.vertices.colwise().maxCoeff() - m.vertices.colwise().minCoeff()).norm());
   Mesh out = m;
   for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
     for (int k = 0; k < 3; ++k) out.vertices(i, k) += g(rng);
+  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
+    out.vertices.row(i) = out.vertices.row(t.representative[static_cast<size_t>(i)]);
   return out;
+}
+
+TEST(NoisyHeads, AreSearchedSmoothedAndKeepTheirEyeCorners) {
+  // Noise of a fifth of ICT's median edge: per-edge bending made the dense
+  // skin round the eyes fold everywhere, and the outer corners ran out
+  // along the temple (8-18 % IOD on ICT identities). Searched on a smoothed
+  // copy, the landmarks are put back on the input's own vertices.
+  FACERIG_REQUIRE_HEAD(kIct);
+  const Reference ref = load_reference(kIct);
+  const Mesh clean = *load_head(kIct);
+  EXPECT_EQ(detect_as_in_file(kIct).smoothing_rounds, 0);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const Mesh noisy = jittered(clean, 1e-3, seed);
+    const Detection d = detect_landmarks(noisy);
+    EXPECT_GT(d.smoothing_rounds, 0) << "seed " << seed << ": bending correlation " << d.bending_correlation;
+    for (int i = 0; i < kGeometricCount; ++i) {
+      const Landmark l = static_cast<Landmark>(i);
+      const LandmarkPoint& p = d.landmarks[l];
+      ASSERT_TRUE(p.found) << landmark_name(l) << ": " << p.reason;
+      EXPECT_EQ(p.position, noisy.vertices.row(p.vertex).transpose()) << landmark_name(l) << ": not on the input";
+      if (l == Landmark::eye_outer_L || l == Landmark::eye_outer_R)
+        EXPECT_LT((p.position - *ref[l]).norm() / ref.iod(), 0.08) << landmark_name(l) << " seed " << seed;
+    }
+  }
 }
 
 TEST(MakeHumanHead, ANeckCutOnASlantIsNotTakenForTheNose) {

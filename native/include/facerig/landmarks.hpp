@@ -83,6 +83,15 @@ struct GeometricOptions {
   double slit_band = 0.03, slit_gap = 0.05, slit_gap_edges = 4.0;
   double face_lean_degrees = 12.0;   // the eye line sits this far behind the mouth (pitch normalisation)
   double max_pitch_degrees = 30.0;   // larger pitch corrections are refused
+  // Noise (denoise.hpp): below noisy_below of bending_correlation the search
+  // runs on a copy smoothed by denoise_rounds of Taubin's rounds, below
+  // very_noisy_below by denoise_rounds_strong; the landmarks are then put
+  // back on the input's own vertices. Every clean head measured lies at
+  // 0.71 or more; on ICT, the scan and the sample head with noise of a
+  // twentieth of an edge (0.47-0.52) 10 rounds did best of 10, 20 and 30
+  // (landmark mean 3.10 -> 2.76 % IOD), with noise of a fifth (-0.17-0.56)
+  // 20 did (3.69 -> 3.18). Not at all: noisy_below = -1.
+  double noisy_below = 0.65, very_noisy_below = 0.3, denoise_rounds = 10, denoise_rounds_strong = 20;
 };
 
 // Every GeometricOptions field by name, so callers (CLI, Python, the JSON
@@ -123,9 +132,11 @@ struct SearchTrace {
 
 struct Detection {
   Landmarks landmarks;
+  double bending_correlation = 1;  // of the input (denoise.hpp)
+  int smoothing_rounds = 0;        // the search ran on a copy smoothed this much
   VertexColours colours;  // what the texture stage saw
   std::vector<SearchTrace> traces;
-  SurfaceAnalysis analysis;
+  SurfaceAnalysis analysis;  // of the surface searched (the smoothed copy when smoothing_rounds > 0)
   Timings timings_ms;  // per stage, then "total"
 };
 
@@ -137,6 +148,10 @@ std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, con
 // traces, when given, receives what each feature search looked at.
 Landmarks find_geometric_landmarks(const Mesh& mesh, const SurfaceAnalysis& analysis, const GeometricOptions& options,
                                    std::vector<SearchTrace>* traces = nullptr);
+
+// How many rounds of smoothing the detector gives a surface whose
+// bending_correlation (denoise.hpp) is `bending`: 0 for a clean one.
+int smoothing_rounds(double bending, const GeometricOptions& options);
 
 // The whole detector: validates the mesh (InputError on bad input), finds the
 // frame, the 13 geometric landmarks and, from the colour of the skin

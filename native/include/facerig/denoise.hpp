@@ -1,0 +1,37 @@
+#pragma once
+// Scan noise: how much of a surface's bending is noise, and the surface
+// smoothed for the detector when most of it is. The fold and curvature
+// tests measure bending per edge, so noise of a fraction of an edge
+// (a scan's, or vertex jitter) makes every vertex of a dense region look
+// like a fold: ICT heads with noise of a fifth of an edge had their outer
+// eye corners pulled 8-18 % IOD out along the temple.
+#include "facerig/mesh.hpp"
+#include "facerig/topology.hpp"
+
+namespace facerig {
+
+// How alike neighbouring vertices bend, in [-1, 1]: the correlation, over
+// the welded vertices with neighbours, of each vertex's offset from the mean
+// of its one-ring along its normal (over its mean edge length, so that
+// neither scale nor density counts) with the mean of its neighbours' offsets.
+// A smooth surface bends alike locally however coarse its triangles (0.71-0.89
+// on every clean head measured: scans, film heads, a 468-vertex mask,
+// decimated heads); noise bends each vertex its own way (ICT with Gaussian
+// noise of a twentieth of an edge: 0.50, of a fifth: -0.03). 1 when fewer
+// than three vertices have neighbours.
+// normals: the unit vertex normals (SurfaceFields::normals).
+double bending_correlation(const Mesh& mesh, const Topology& topo, const Points& normals);
+
+// The vertices after `rounds` rounds of Taubin's smoothing (a step of 0.5
+// towards the one-ring's mean, then one of -0.53 away: low-pass without the
+// shrinking plain averaging gives) over the welded one-rings. Copies of a
+// position move alike; vertices without neighbours stay. The steps also
+// slide vertices along the surface (by up to an edge on irregular
+// triangles), which evens out the triangles that noise skewed: moving along
+// the normals only, the noisy landmarks' mean got worse, not better (ICT,
+// the scan and the sample head with noise of a fifth of an edge: 3.69 ->
+// 4.18 % IOD, against 3.20 with full steps). So a vertex of the copy is not
+// where the same vertex is on the input: see on_input.
+Points taubin_smoothed(const Mesh& mesh, const Topology& topo, int rounds);
+
+}  // namespace facerig
