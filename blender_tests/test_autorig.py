@@ -65,6 +65,9 @@ class RiggedSampleHead(unittest.TestCase):
 
 
 class AutoRigTest(RiggedSampleHead):
+    def test_a_clean_head_is_searched_as_it_is(self):
+        self.assertFalse(any("the surface is noisy" in n for n in self.summary["notes"]), self.summary["notes"])
+
     def test_makes_every_part(self):
         info = api.rig_info(self.head)
         keys = self.head.data.shape_keys.key_blocks

@@ -2,6 +2,7 @@
 import unittest
 
 import bpy
+import numpy as np
 
 import helpers
 from facerig import api
@@ -73,6 +74,26 @@ class SharedHeadTest(unittest.TestCase):
             for name, e in errors.items():
                 self.assertIsNotNone(e, name)
                 self.assertLess(e, 0.08, name)
+
+    def test_noisy_head_is_searched_smoothed(self):
+        # Noise of a fifth of ICT's median edge made the dense skin round the
+        # eyes fold everywhere: the outer corners ran 8-18 % IOD out along
+        # the temple. The rig says the surface was searched smoothed.
+        for obj_path, ref_path in helpers.ict_textured_heads((7005,)):
+            head = helpers.import_obj(obj_path)
+            co = helpers.collection_values(head.data.vertices, "co", 3, np.float64).reshape(-1, 3)
+            size = np.linalg.norm(co.max(axis=0) - co.min(axis=0))
+            noisy = co + np.random.default_rng(1).normal(0.0, 1e-3 * size, co.shape)
+            head.data.vertices.foreach_set("co", noisy.astype(np.float32).ravel())
+            head.data.update()
+            found = helpers.world_landmarks(api.detect_landmarks(head), head)
+            errors = helpers.landmark_errors(found, helpers.reference_points(ref_path), ("eye_outer_L", "eye_outer_R"))
+            helpers.print_errors(obj_path + " with noise", errors)
+            for name, e in errors.items():
+                self.assertIsNotNone(e, name)
+                self.assertLess(e, 0.08, name)
+            notes = api.auto_rig(head)["notes"]
+            self.assertTrue(any("the surface is noisy" in n for n in notes), notes)
 
     def detect_decimated(self, obj_path, ratio):
         """The head imported, decimated to `ratio` of its triangles (Blender's

@@ -215,7 +215,19 @@ def _stored_detection(detection):
                           for n, lm in detection["landmarks"].items()},
             "frame": {k: detection["frame"][k] for k in ("left", "up", "front", "nose_tip", "width", "up_from")
                       if k in detection["frame"]},
-            "reasons": dict(detection.get("reasons", {})), "colour_notes": list(detection.get("colour_notes", []))}
+            "reasons": dict(detection.get("reasons", {})), "colour_notes": list(detection.get("colour_notes", [])),
+            "notes": _noise_notes(detection)}
+
+
+def _noise_notes(detection):
+    """Whether the detector searched a smoothed copy of a noisy surface: a
+    TD running many heads should know which ones."""
+    noise = detection.get("noise") or {}
+    if not noise.get("smoothing_rounds"):
+        return []
+    return ["the surface is noisy (neighbouring vertices bend alike by %.2f; clean heads 0.7 or more): "
+            "the landmarks were searched on a copy smoothed %d rounds, then put on the mesh's own vertices"
+            % (noise["bending_correlation"], noise["smoothing_rounds"])]
 
 
 def _build(obj, o, detection, scene, progress, timings):

@@ -24,6 +24,7 @@
 #include "facerig/obj_reader.hpp"
 #include "facerig/texture_landmarks.hpp"
 #include "facerig/topology.hpp"
+#include "../tests/test_meshes.hpp"
 #include "bench_heads.hpp"
 
 namespace {
@@ -247,6 +248,18 @@ BENCHMARK(BM_Scan_DetectLandmarksWithTexture)->Unit(benchmark::kMillisecond);
 
 void BM_Ict_DetectLandmarks(benchmark::State& state) { detect_on(state, kIct); }
 BENCHMARK(BM_Ict_DetectLandmarks)->Unit(benchmark::kMillisecond);
+
+// ICT neutral with Gaussian noise of 0.1 % of its size (a fifth of its
+// median edge, copies of a position alike): the detector searches a copy
+// smoothed by 20 rounds (denoise.hpp), which this times.
+void BM_IctNoisy_DetectLandmarks(benchmark::State& state) {
+  static std::unique_ptr<Mesh> noisy;
+  if (!noisy && load(kIct)) noisy = std::make_unique<Mesh>(testing::jittered(*load(kIct), 1e-3, 1));
+  if (!require(state, noisy.get(), kIct)) return;
+  for (auto _ : state) benchmark::DoNotOptimize(detect_landmarks(*noisy));
+  set_size_counters(state, *noisy);
+}
+BENCHMARK(BM_IctNoisy_DetectLandmarks)->Unit(benchmark::kMillisecond);
 
 // ---- scaling: the scan subdivided 0..4 times (8.8k .. ~2.2M vertices) ---------
 

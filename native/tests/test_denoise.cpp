@@ -1,7 +1,6 @@
 // Telling noise from shape, and smoothing it away (denoise.hpp).
 #include <gtest/gtest.h>
 
-#include <random>
 
 #include "facerig/denoise.hpp"
 #include "facerig/geometry.hpp"
@@ -11,18 +10,6 @@ namespace facerig {
 namespace {
 
 using namespace facerig::testing;
-
-// Every vertex moved by Gaussian noise of sigma `share` of the mean edge.
-Mesh with_noise(const Mesh& m, double share, unsigned seed) {
-  const Topology t = build_topology(m, default_weld_tolerance(m));
-  const double edge = median_edge_length(m, t, std::vector<char>(static_cast<size_t>(m.vertices.rows()), 1));
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, share * edge);
-  Mesh out = m;
-  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
-    for (int k = 0; k < 3; ++k) out.vertices(i, k) += g(rng);
-  return out;
-}
 
 double bending(const Mesh& m) {
   const Topology t = build_topology(m, default_weld_tolerance(m));
@@ -35,14 +22,15 @@ TEST(BendingCorrelation, IsHighOnSmoothSurfacesHoweverCoarseAndLowUnderNoise) {
   const Mesh fine = icosphere(1.0, 4), coarse = height_grid(8, 1.0, [](double x, double y) { return 0.3 * std::sin(2 * x + 1) * std::cos(2 * y); });
   const Mesh bumpy = height_grid(40, 1.0, [](double x, double y) { return 0.2 * std::sin(4 * x) * std::cos(3 * y); });
   for (const Mesh* m : {&fine, &coarse, &bumpy}) EXPECT_GT(bending(*m), 0.65);
-  EXPECT_LT(bending(with_noise(fine, 0.2, 1)), 0.3);
-  EXPECT_LT(bending(with_noise(bumpy, 0.05, 1)), 0.65);
+  // noise of a fifth of the sphere's edge, of a twentieth of the grid's
+  EXPECT_LT(bending(jittered(fine, 0.0045, 1)), 0.3);
+  EXPECT_LT(bending(jittered(bumpy, 0.0009, 1)), 0.65);
   // noise on no vertex at all: nothing to tell
   EXPECT_EQ(bending(make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}})), 1.0);
 }
 
 TEST(TaubinSmoothed, TakesTheNoiseOffASphereWithoutShrinkingIt) {
-  const Mesh noisy = with_noise(icosphere(1.0, 4), 0.2, 2);
+  const Mesh noisy = jittered(icosphere(1.0, 4), 0.0045, 2);  // a fifth of an edge
   const Topology t = build_topology(noisy, default_weld_tolerance(noisy));
   auto radii = [](const Points& x) { return x.rowwise().norm().eval(); };
   const Eigen::VectorXd before = radii(noisy.vertices), after = radii(taubin_smoothed(noisy, t, 10));

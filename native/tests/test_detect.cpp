@@ -285,22 +285,6 @@ TEST(MediaPipeFace, EyeCornersOnACoarseMask) {
   }
 }
 
-// The head with every vertex moved by Gaussian noise (seeded): sigma is a
-// share of its bounding box's diagonal, as a scan's noise would be. Copies
-// of a position (UV seams) move as the first of them does, so the surface
-// stays closed.
-Mesh jittered(const Mesh& m, double share, unsigned seed) {
-  const Topology t = build_topology(m, default_weld_tolerance(m));
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> g(0.0, share * (m.vertices.colwise().maxCoeff() - m.vertices.colwise().minCoeff()).norm());
-  Mesh out = m;
-  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
-    for (int k = 0; k < 3; ++k) out.vertices(i, k) += g(rng);
-  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
-    out.vertices.row(i) = out.vertices.row(t.representative[static_cast<size_t>(i)]);
-  return out;
-}
-
 TEST(NoisyHeads, AreSearchedSmoothedAndKeepTheirEyeCorners) {
   // Noise of a fifth of ICT's median edge: per-edge bending made the dense
   // skin round the eyes fold everywhere, and the outer corners ran out

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "facerig/mesh.hpp"
+#include "facerig/topology.hpp"
 
 namespace facerig::testing {
 
@@ -257,6 +259,22 @@ inline double angle_degrees(const Vec3& a, const Vec3& b) {
 inline std::string shared_data(const std::string& relative) {
   const std::string path = std::string(FACERIG_SOURCE_DIR) + "/../shared/data/" + relative;
   return std::filesystem::exists(path) ? path : std::string();
+}
+
+// The mesh with every vertex moved by Gaussian noise (seeded): sigma is a
+// share of its bounding box's diagonal, as a scan's noise would be. Copies
+// of a position (UV seams) move as the first of them does, so the surface
+// stays closed.
+inline Mesh jittered(const Mesh& m, double share, unsigned seed) {
+  const Topology t = build_topology(m, default_weld_tolerance(m));
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, share * (m.vertices.colwise().maxCoeff() - m.vertices.colwise().minCoeff()).norm());
+  Mesh out = m;
+  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
+    for (int k = 0; k < 3; ++k) out.vertices(i, k) += g(rng);
+  for (Eigen::Index i = 0; i < out.vertices.rows(); ++i)
+    out.vertices.row(i) = out.vertices.row(t.representative[static_cast<size_t>(i)]);
+  return out;
 }
 
 }  // namespace facerig::testing

@@ -60,13 +60,13 @@ def write(head, native_rig, rest, presets, arkit, options, scene, detection, pro
     positions). presets: parse_presets output; arkit: {name: controls} or None.
     options: {"blink_steps", "preset_actions", "pictures", "fields" (surface_fields, for pictures)}.
     detection: what the rig was placed from, kept in the record (its
-    colour notes lead the record's notes). Returns the record written on the head. Should anything fail half-way,
+    colour notes and notes lead the record's notes). Returns the record written on the head. Should anything fail half-way,
     what was made so far is taken off again before the error goes on."""
     state = shape_keys.remember_state(head)
     state["active_vertex_group_index"] = head.vertex_groups.active_index
     made = {"shape_keys": [], "arkit_keys": [], "vertex_groups": [], "modifiers": [], "colour_attributes": [],
             "actions": [], "state": state, "detection": detection,
-            "notes": detection.get("colour_notes", []) + list(native_rig.notes)}
+            "notes": detection.get("colour_notes", []) + detection.get("notes", []) + list(native_rig.notes)}
     try:
         _write(head, native_rig, rest, presets, arkit, options, scene, made, progress)
     except BaseException:
