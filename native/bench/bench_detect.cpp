@@ -269,6 +269,8 @@ void detect_large(benchmark::State& state, const Mesh& m) {
   for (auto _ : state) {
     const Detection d = detect_landmarks(m);
     for (const auto& [stage, ms] : d.timings_ms) stage_ms[stage] += ms;
+    state.counters["bending_correlation"] = d.bending_correlation;
+    state.counters["smoothing_rounds"] = d.smoothing_rounds;
     benchmark::DoNotOptimize(d.landmarks);
   }
   state.SetComplexityN(static_cast<int64_t>(m.vertices.rows()));

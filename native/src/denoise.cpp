@@ -2,37 +2,27 @@
 
 #include <cmath>
 
+#include "facerig/huge_pages.hpp"
+
 namespace facerig {
-namespace {
-
-// Offset of each representative from its one-ring's mean: (mean - x).
-Points umbrella(const Points& x, const Topology& topo) {
-  Points out = Points::Zero(x.rows(), 3);
-  for (int v = 0; v < topo.vertex_count(); ++v) {
-    const int count = topo.ring_offsets[v + 1] - topo.ring_offsets[v];
-    if (topo.representative[v] != v || count == 0) continue;
-    Vec3 sum = Vec3::Zero();
-    topo.for_each_neighbour(v, [&](int j) { sum += x.row(j).transpose(); });
-    out.row(v) = (sum / count).transpose() - x.row(v);
-  }
-  return out;
-}
-
-}  // namespace
 
 double bending_correlation(const Mesh& mesh, const Topology& topo, const Points& normals) {
   const int n = topo.vertex_count();
   const Points& x = mesh.vertices;
-  const Points offset = umbrella(x, topo);
   Eigen::VectorXd bend = Eigen::VectorXd::Zero(n);
   std::vector<char> used(static_cast<size_t>(n), 0);
   for (int v = 0; v < n; ++v) {
-    if (topo.representative[v] != v || topo.ring_offsets[v + 1] == topo.ring_offsets[v]) continue;
+    const int count = topo.ring_offsets[v + 1] - topo.ring_offsets[v];
+    if (topo.representative[v] != v || count == 0) continue;
+    const Vec3 p = x.row(v).transpose();
+    Vec3 offset = Vec3::Zero();
     double edges = 0;
-    topo.for_each_neighbour(v, [&](int j) { edges += (x.row(j) - x.row(v)).norm(); });
-    const double mean_edge = edges / (topo.ring_offsets[v + 1] - topo.ring_offsets[v]);
-    if (!(mean_edge > 0)) continue;
-    bend[v] = offset.row(v).dot(normals.row(v)) / mean_edge;
+    topo.for_each_neighbour(v, [&](int j) {
+      const Vec3 d = x.row(j).transpose() - p;
+      offset += d, edges += d.norm();
+    });
+    if (!(edges > 0)) continue;
+    bend[v] = offset.dot(normals.row(v).transpose()) / edges;  // (both sums over the ring: the count cancels)
     used[v] = 1;
   }
   // Pearson's correlation of bend with its neighbours' mean, one pass.
@@ -54,9 +44,23 @@ double bending_correlation(const Mesh& mesh, const Topology& topo, const Points&
 }
 
 Points taubin_smoothed(const Mesh& mesh, const Topology& topo, int rounds) {
-  Points x = mesh.vertices;
+  Points x = zeros_on_huge_pages<Points>(mesh.vertices.rows(), 3);
+  x = mesh.vertices;
+  std::vector<int> moving;  // representatives with neighbours
+  for (int v = 0; v < topo.vertex_count(); ++v)
+    if (topo.representative[v] == v && topo.ring_offsets[v + 1] > topo.ring_offsets[v]) moving.push_back(v);
+  // One buffer for the rings' means, reused by every step (a fresh one a
+  // step made the 2.26M-vertex head's smoothing 2.3x slower, in page faults).
+  Points mean = zeros_on_huge_pages<Points>(x.rows(), 3);
   for (int r = 0; r < rounds; ++r)
-    for (const double step : {0.5, -0.53}) x += step * umbrella(x, topo);
+    for (const double step : {0.5, -0.53}) {
+      for (int v : moving) {
+        Vec3 sum = Vec3::Zero();
+        topo.for_each_neighbour(v, [&](int j) { sum += x.row(j).transpose(); });
+        mean.row(v) = sum.transpose() / (topo.ring_offsets[v + 1] - topo.ring_offsets[v]);
+      }
+      for (int v : moving) x.row(v) += step * (mean.row(v) - x.row(v));
+    }
   for (int v = 0; v < topo.vertex_count(); ++v) x.row(v) = x.row(topo.representative[v]);
   return x;
 }
