@@ -133,6 +133,14 @@ class SharedHeadsRigTest(unittest.TestCase):
         for obj, _ in helpers.ict_textured_heads((7409, 7721, 7806)):
             check_head(self, obj)
 
+    def test_identities_that_broke_session_14s_rig_pass(self):
+        # 7709: disgust turned a triangle under the nose over, the two
+        # levators pulling it up from both sides (each muscle is now unfolded
+        # with its mirror partner where their fields meet); 7810: easing
+        # those once folded its left levator's pair by the nose wing.
+        for obj, _ in helpers.ict_textured_heads((7709, 7810)):
+            check_head(self, obj)
+
     def test_makehuman_head_passes(self):
         # Another topology, coarse, no texture (its upper lip rose 0.2 % IOD in disgust).
         check_head(self, self.path("makehuman/makehuman_head.obj"))

@@ -1,7 +1,10 @@
 #include "facerig/muscle_rig.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include "facerig/unfold_field.hpp"
@@ -14,6 +17,8 @@ namespace {
 // 1-5 rounds on the 16 heads checked (sample head, scan, MediaPipe, ICT
 // neutral and 7000-7011); the cap bounds a pathological mesh.
 constexpr int kUnfoldRounds = 30;
+// Passes over the pairs that contract together (unfold_pairs).
+constexpr int kPairPasses = 4;
 
 // The skin vertex nearest p.
 Vec3 on_skin(const Mesh& mesh, const std::vector<char>& skin, const Vec3& p) {
@@ -76,18 +81,62 @@ constexpr SideBySide kSideBySide[] = {
     {"zygomatic_major", "risorius", 1},
 };
 
-void unfold_side_by_side(std::vector<MuscleField>& fields, const Mesh& mesh, const Topology& topo) {
+// Muscles that contract together (kSideBySide, and each muscle with its
+// mirror partner where their fields meet), unfolded pair by pair, pass after
+// pass until a pass eases nothing (at most kPairPasses): easing one pair
+// changes a field another pair shares.
+// Mirror partners meet at the midline (the levators under the nose, the
+// frontalis, the chin's), every symmetric expression contracts the two
+// together, and neither one's own unfolding sees what their sum does there:
+// ICT 7709's disgust turned a triangle under the nose over, the two levators
+// pulling it up from both sides. Eased both, as the levators are. One pass
+// of each kind did not do: the mirror pass eased ICT 7810's left levator
+// and its pair with the alaeque nasi then folded a triangle by the nose wing,
+// and in the other order the side pass folded 7709's again.
+void unfold_pairs(std::vector<MuscleField>& fields, const Mesh& mesh, const Topology& topo) {
   auto named = [&](const std::string& name) -> MuscleField* {
     for (MuscleField& f : fields)
       if (f.name == name) return &f;
     return nullptr;
   };
+  struct Pair {
+    MuscleField *a, *b;
+    size_t held;
+  };
+  std::vector<Pair> pairs;
   for (const SideBySide& pair : kSideBySide)
     for (const char* side : {"_L", "_R"}) {
       MuscleField* fa = named(std::string(pair.first) + side);
       MuscleField* fb = named(std::string(pair.second) + side);
-      if (fa && fb) unfold_fields({fa, fb}, mesh, topo, kUnfoldRounds, pair.held);
+      if (fa && fb) pairs.push_back({fa, fb, pair.held});
     }
+  for (MuscleField& left : fields) {
+    if (left.name.size() < 2 || left.name.compare(left.name.size() - 2, 2, "_L") != 0) continue;
+    MuscleField* right = named(left.name.substr(0, left.name.size() - 2) + "_R");
+    if (!right) continue;
+    std::vector<int> a = left.vertices, b = right->vertices, shared;
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(shared));
+    if (!shared.empty()) pairs.push_back({&left, right, 0});
+  }
+  // A pair runs again only when another pair has eased one of its fields
+  // since it last ran (each field's version counts its easings).
+  std::unordered_map<const MuscleField*, int> version;
+  std::vector<std::pair<int, int>> ran(pairs.size(), {-1, -1});
+  for (int pass = 0; pass < kPairPasses; ++pass) {
+    bool eased = false;
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const Pair& p = pairs[i];
+      if (ran[i] == std::make_pair(version[p.a], version[p.b])) continue;
+      const std::vector<Vec3> a = p.a->displacement, b = p.b->displacement;
+      unfold_fields({p.a, p.b}, mesh, topo, kUnfoldRounds, p.held);
+      if (p.a->displacement != a) ++version[p.a], eased = true;
+      if (p.b->displacement != b) ++version[p.b], eased = true;
+      ran[i] = {version[p.a], version[p.b]};
+    }
+    if (!eased) break;
+  }
 }
 
 }  // namespace
@@ -132,7 +181,7 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
   for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
   for (MuscleField& f : fields) unfold_field(f, mesh, topo, kUnfoldRounds);
-  unfold_side_by_side(fields, mesh, topo);
+  unfold_pairs(fields, mesh, topo);
   return fields;
 }
 
