@@ -85,8 +85,9 @@ constexpr SideBySide kSideBySide[] = {
 // mirror partner where their fields meet), unfolded pair by pair, pass after
 // pass until a pass eases nothing (at most kPairPasses): easing one pair
 // changes a field another pair shares.
-// Mirror partners meet at the midline (the levators under the nose, the
-// frontalis, the chin's), every symmetric expression contracts the two
+// Mirror partners meet at the midline (on the scan and ICT heads: the
+// levators, the frontalis, the zygomatics' cones across the lips, the
+// chin's muscles), every symmetric expression contracts the two
 // together, and neither one's own unfolding sees what their sum does there:
 // ICT 7709's disgust turned a triangle under the nose over, the two levators
 // pulling it up from both sides. Eased both, as the levators are. One pass

@@ -17,8 +17,12 @@ namespace facerig {
 // A smooth surface bends alike locally however coarse its triangles (0.71-0.89
 // on every clean head measured: scans, film heads, a 468-vertex mask,
 // decimated heads); noise bends each vertex its own way (ICT with Gaussian
-// noise of a twentieth of an edge: 0.50, of a fifth: -0.03). 1 when fewer
-// than three vertices have neighbours.
+// noise of a twentieth of an edge: 0.50, of a fifth: -0.03). A mesh
+// subdivided flat reads as noisy too (the scan split 1-to-9 or 1-to-4:
+// 0.48-0.58; its new vertices lie flat between old ones that bend), and so
+// does an icosahedral sphere of a few levels (all its variation is its
+// twelve five-valent vertices). 1 when the bending is the same everywhere
+// or fewer than three vertices have neighbours.
 // normals: the unit vertex normals (SurfaceFields::normals).
 double bending_correlation(const Mesh& mesh, const Topology& topo, const Points& normals);
 
@@ -31,7 +35,8 @@ double bending_correlation(const Mesh& mesh, const Topology& topo, const Points&
 // the normals only, the noisy landmarks' mean got worse, not better (ICT,
 // the scan and the sample head with noise of a fifth of an edge: 3.69 ->
 // 4.18 % IOD, against 3.20 with full steps). So a vertex of the copy is not
-// where the same vertex is on the input: see on_input.
+// where the same vertex is on the input: the detector puts its landmarks
+// back on the input's nearest vertices.
 Points taubin_smoothed(const Mesh& mesh, const Topology& topo, int rounds);
 
 }  // namespace facerig
