@@ -18,6 +18,8 @@ inter-ocular distance (IOD, outer eye corners):
                an eye with a fitted eyeball part but no opening found fails
   still        back of the head, ears and neck move < 0.1 % IOD in every preset
   no_flip      no skin triangle turns over in any preset
+  blink_during (only with --with-blink) every expression with a full blink
+               on top still closes the lids (<= 1 % IOD) and folds nothing
   symmetry     (only with --symmetric, for a mirror-symmetric head such as
                ICT's neutral) symmetric presets move mirror vertices alike
                (<= 1 % IOD; vertices without a mirror vertex within 0.5 %
@@ -200,8 +202,11 @@ def check_disgust(h):
     return Result("disgust", worst > 0.5, worst, "up " + " ".join("%s %.1f" % (n, u[1]) for n, u in ups.items()))
 
 
-def check_blink(h):
-    closed = h.pose("blink")
+def lid_gaps(h, posed):
+    """Each eye with an opening: the largest gap between its rims at `posed`
+    (% IOD) and how many lid vertices that started outside the eyeball end
+    inside it; and notes on the eyes without one (lost: how many of those
+    have a fitted eyeball part, so never blink)."""
     gaps, inside, notes, lost = [], 0, [], 0
     for side in "LR":
         lid = h.rig.eyelid(side)
@@ -213,12 +218,17 @@ def check_blink(h):
                 lost += 1
                 notes[-1] += " (but an eyeball part sits behind the lids: FAIL)"
             continue
-        gaps.append(100.0 * h.rig.eyelid_gap(closed, side) / h.iod)
+        gaps.append(100.0 * h.rig.eyelid_gap(posed, side) / h.iod)
         centre, radius = np.asarray(lid["centre"], float), lid["radius"]
         v = lid["vertices"]
         # lid skin that started outside the eyeball must stay outside
         was_out = np.linalg.norm(h.rest[v] - centre, axis=1) > radius
-        inside += int(np.sum(np.linalg.norm(closed[v][was_out] - centre, axis=1) < radius))
+        inside += int(np.sum(np.linalg.norm(posed[v][was_out] - centre, axis=1) < radius))
+    return gaps, inside, notes, lost
+
+
+def check_blink(h):
+    gaps, inside, notes, lost = lid_gaps(h, h.pose("blink"))
     if not gaps:
         return Result("blink", not lost, None, "; ".join(notes) or "no eyes")
     worst = max(gaps)
@@ -267,24 +277,44 @@ def normals(points, triangles):
     return np.cross(points[triangles[:, 1]] - points[triangles[:, 0]], points[triangles[:, 2]] - points[triangles[:, 0]])
 
 
-def check_no_flip(h):
+def turned_over(h, posed):
+    """Skin triangles (with area at rest) that `posed` turns over: (all, on the skin proper)."""
     tris = h.triangles[h.skin[h.triangles].all(axis=1)]
     n0 = normals(h.rest, tris)
     ok = np.linalg.norm(n0, axis=1) > 1e-12 * h.iod ** 2
+    over = (np.einsum("ij,ij->i", n0, normals(posed, tris)) <= 0) & ok
+    return int(over.sum()), int((over & h.skin_proper[tris].all(axis=1)).sum())
+
+
+def check_no_flip(h):
     flips = {}
     for name in h.presets:
-        n1 = normals(h.pose(name), tris)
-        count = int(np.sum(np.einsum("ij,ij->i", n0[ok], n1[ok]) <= 0))
+        count, proper = turned_over(h, h.pose(name))
         if count:
-            flips[name] = count
-    proper = h.skin_proper[tris].all(axis=1)
-    on_skin = {}
-    for name in flips:
-        n1 = normals(h.pose(name), tris)
-        on_skin[name] = int(np.sum((np.einsum("ij,ij->i", n0, n1) <= 0) & ok & proper))
-    return Result("no_flip", not flips, sum(flips.values()),
-                  "flipped: " + ", ".join("%s %d (%d on the skin proper)" % (k, v, on_skin[k]) for k, v in flips.items())
+            flips[name] = (count, proper)
+    return Result("no_flip", not flips, sum(c for c, _ in flips.values()),
+                  "flipped: " + ", ".join("%s %d (%d on the skin proper)" % (k, c, p) for k, (c, p) in flips.items())
                   if flips else "none")
+
+
+EXPRESSIONS = ("smile", "surprise", "anger", "fear", "sadness", "disgust", "confusion")
+
+
+def check_blink_during(h):
+    """(--with-blink, not one of the issue's checks) Each expression with a
+    full blink on top: the lids still close (<= 1 % IOD) and nothing turns over."""
+    bad, worst = [], 0.0
+    for name in EXPRESSIONS:
+        if name not in h.presets:
+            continue
+        controls = dict(h.presets[name], blink=1.0)
+        posed = h.rig.evaluate(h.rest, controls=controls)
+        gaps = lid_gaps(h, posed)[0]
+        gap, (folds, _) = max(gaps or [0.0]), turned_over(h, posed)
+        worst = max(worst, gap)
+        if gap > 1.0 or folds:
+            bad.append("%s gap %.2f %% IOD, %d folds" % (name, gap, folds))
+    return Result("blink_during", not bad, worst, "; ".join(bad) or "every expression closes with a blink")
 
 
 def mirror_partners(h, vertices, k=3):
@@ -334,9 +364,10 @@ CHECKS = (check_smile, check_mouth_open, check_surprise, check_anger, check_disg
           check_no_flip)
 
 
-def run_checks(head, symmetric=False):
+def run_checks(head, symmetric=False, with_blink=False):
     """Every check on one head: a list of Result."""
-    return [c(head) for c in CHECKS + ((check_symmetry,) if symmetric else ())]
+    extra = ((check_symmetry,) if symmetric else ()) + ((check_blink_during,) if with_blink else ())
+    return [c(head) for c in CHECKS + extra]
 
 
 def ict_heads(shared, seeds, out_dir):
@@ -369,6 +400,8 @@ def main(argv=None):
     ap.add_argument("--work", default=os.path.join(tempfile.gettempdir(), "facerig_rig_checks"))
     ap.add_argument("--presets", default=PRESETS)
     ap.add_argument("--symmetric", action="store_true", help="also check mirror symmetry (symmetric heads only)")
+    ap.add_argument("--with-blink", action="store_true",
+                    help="also pose every expression with a full blink on top (not one of the issue's checks)")
     ap.add_argument("--json", help="write the results here")
     ap.add_argument("--jitter", type=float, default=0.0,
                     help="first move every vertex by Gaussian noise of this share of the head's size "
@@ -389,7 +422,7 @@ def main(argv=None):
     for path in paths:
         try:
             head = Head(path, args.presets, args.jitter, args.seed)
-            name, results = head.name, run_checks(head, args.symmetric)
+            name, results = head.name, run_checks(head, args.symmetric, args.with_blink)
         except native().InputError as e:
             # a head the rig refuses is a failure of its own; the others still run
             name, results = os.path.basename(path), [Result("build", False, 0, "no rig: %s" % e)]
