@@ -94,6 +94,7 @@ class Head:
         self.width = float(frame["width"])
         self.iod = float(np.linalg.norm(self.point("eye_outer_L") - self.point("eye_outer_R")))
         self._posed = {}
+        self._skin_triangles = None
 
     def mark(self, name):
         """The landmark as the rig has it ({'xyz', 'vertex'}: the detected
@@ -109,6 +110,17 @@ class Head:
 
     def point(self, name):
         return np.asarray(self.mark(name)["xyz"], float)
+
+    def skin_triangles(self):
+        """The skin's triangles, their normals at rest, which have area, and
+        which lie on the skin proper (worked out once: every posed check
+        compares with them)."""
+        if self._skin_triangles is None:
+            tris = self.triangles[self.skin[self.triangles].all(axis=1)]
+            n0 = normals(self.rest, tris)
+            self._skin_triangles = (tris, n0, np.linalg.norm(n0, axis=1) > 1e-12 * self.iod ** 2,
+                                    self.skin_proper[tris].all(axis=1))
+        return self._skin_triangles
 
     def pose(self, preset):
         if preset not in self._posed:
@@ -279,11 +291,9 @@ def normals(points, triangles):
 
 def turned_over(h, posed):
     """Skin triangles (with area at rest) that `posed` turns over: (all, on the skin proper)."""
-    tris = h.triangles[h.skin[h.triangles].all(axis=1)]
-    n0 = normals(h.rest, tris)
-    ok = np.linalg.norm(n0, axis=1) > 1e-12 * h.iod ** 2
+    tris, n0, ok, proper = h.skin_triangles()
     over = (np.einsum("ij,ij->i", n0, normals(posed, tris)) <= 0) & ok
-    return int(over.sum()), int((over & h.skin_proper[tris].all(axis=1)).sum())
+    return int(over.sum()), int((over & proper).sum())
 
 
 def check_no_flip(h):
