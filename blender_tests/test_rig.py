@@ -25,8 +25,8 @@ KNOWN_SHORTFALLS = {
 }
 
 
-def check_head(test, path, symmetric=False):
-    head = rig_checks.Head(path)
+def check_head(test, path, symmetric=False, jitter=0.0, seed=1):
+    head = rig_checks.Head(path, jitter=jitter, seed=seed)
     for r in rig_checks.run_checks(head, symmetric):
         with test.subTest(head=head.name, check=r.check):
             known = KNOWN_SHORTFALLS.get((head.name, r.check))
@@ -140,6 +140,14 @@ class SharedHeadsRigTest(unittest.TestCase):
         # those once folded its left levator's pair by the nose wing.
         for obj, _ in helpers.ict_textured_heads((7709, 7810)):
             check_head(self, obj)
+
+    def test_noisy_identities_close_their_eyes(self):
+        # Noise of a twentieth of an edge (3e-4 of the head's size) tipped
+        # single triangles across the lines between lid, eyeball and socket
+        # lining, and the rims ran round the holes: 7001 stayed open 2.7 %
+        # IOD and 7008 4.0 % before the openings were found on a smoothed copy.
+        for obj, _ in helpers.ict_textured_heads((7001, 7008)):
+            check_head(self, obj, jitter=3e-4, seed=1)
 
     def test_makehuman_head_passes(self):
         # Another topology, coarse, no texture (its upper lip rose 0.2 % IOD in disgust).

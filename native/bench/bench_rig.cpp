@@ -5,6 +5,7 @@
 // evaluate >= 2000 poses/s on the scan, >= 1000 on ICT, one core.
 #include <benchmark/benchmark.h>
 
+#include "../tests/test_meshes.hpp"
 #include "bench_heads.hpp"
 #include "facerig/face_rig.hpp"
 #include "facerig/landmarks.hpp"
@@ -15,29 +16,36 @@ namespace {
 
 struct Prepared {
   const Mesh* mesh = nullptr;
+  std::unique_ptr<Mesh> noisy;  // the head with noise, when asked for
   Detection detection;
   FaceRig rig;
 };
 
-const Prepared* prepared(const std::string& relative) {
-  static std::map<std::string, std::unique_ptr<Prepared>> cache;
-  auto& slot = cache[relative];
+// The head (with Gaussian noise of `noise` of its size, seed 1, when it is
+// not 0), its detection and its rig.
+const Prepared* prepared(const std::string& relative, double noise = 0) {
+  static std::map<std::pair<std::string, double>, std::unique_ptr<Prepared>> cache;
+  auto& slot = cache[{relative, noise}];
   if (!slot) {
     slot = std::make_unique<Prepared>();
     slot->mesh = load(relative);
+    if (slot->mesh && noise > 0) {
+      slot->noisy = std::make_unique<Mesh>(testing::jittered(*slot->mesh, noise, 1));
+      slot->mesh = slot->noisy.get();
+    }
     if (slot->mesh) {
       slot->detection = detect_landmarks(*slot->mesh, {}, load_material_textures(*slot->mesh));
-      slot->rig = build_face_rig(*slot->mesh, slot->detection.landmarks, slot->detection.analysis.frame);
+      slot->rig = build_face_rig(*slot->mesh, slot->detection);
     }
   }
   return slot->mesh ? slot.get() : nullptr;
 }
 
-void build_on(benchmark::State& state, const std::string& head) {
-  const Prepared* p = prepared(head);
+void build_on(benchmark::State& state, const std::string& head, double noise = 0) {
+  const Prepared* p = prepared(head, noise);
   if (!require(state, p ? p->mesh : nullptr, head)) return;
   for (auto _ : state)
-    benchmark::DoNotOptimize(build_face_rig(*p->mesh, p->detection.landmarks, p->detection.analysis.frame));
+    benchmark::DoNotOptimize(build_face_rig(*p->mesh, p->detection));
 }
 
 // A busy pose: the smile preset with the jaw half open and both eyes half
@@ -57,6 +65,10 @@ void BM_Scan_BuildRig(benchmark::State& state) { build_on(state, kScan); }
 BENCHMARK(BM_Scan_BuildRig)->Unit(benchmark::kMillisecond);
 void BM_Ict_BuildRig(benchmark::State& state) { build_on(state, kIct); }
 BENCHMARK(BM_Ict_BuildRig)->Unit(benchmark::kMillisecond);
+// ICT neutral with noise of a twentieth of its median edge (3e-4 of its
+// size): the eye openings are found on a copy smoothed by 10 rounds.
+void BM_IctNoisy_BuildRig(benchmark::State& state) { build_on(state, kIct, 3e-4); }
+BENCHMARK(BM_IctNoisy_BuildRig)->Unit(benchmark::kMillisecond);
 void BM_Scan_Evaluate(benchmark::State& state) { evaluate_on(state, kScan); }
 BENCHMARK(BM_Scan_Evaluate)->Unit(benchmark::kMicrosecond);
 void BM_Ict_Evaluate(benchmark::State& state) { evaluate_on(state, kIct); }

@@ -130,7 +130,7 @@ int rig(const std::vector<std::string>& args) {
   });
   const facerig::Mesh mesh = facerig::read_obj(c.mesh_path);
   const facerig::Detection d = facerig::detect_landmarks(mesh, options, textures_of(mesh));
-  const facerig::FaceRig r = facerig::build_face_rig(mesh, d.landmarks, d.analysis.frame);
+  const facerig::FaceRig r = facerig::build_face_rig(mesh, d);
   for (const std::string& n : r.notes) std::cerr << "facerig: note: " << n << "\n";
   write_text(c.out_path, facerig::rig_to_json(r));
   return 0;

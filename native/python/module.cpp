@@ -243,7 +243,12 @@ FaceRig build_rig(const DoubleArray& vertices, const IntArray& triangles, const 
   const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
   validate(mesh);
   const auto [l, f] = detection_from_dict(detection);
-  return build_face_rig(mesh, l, f);
+  RigOptions options;  // (a detection without its noise entry: the rig measures the noise)
+  if (detection.contains("noise")) {
+    const py::dict noise = detection["noise"].cast<py::dict>();
+    if (noise.contains("smoothing_rounds")) options.smoothing_rounds = noise["smoothing_rounds"].cast<int>();
+  }
+  return build_face_rig(mesh, l, f, options);
 }
 
 FaceRig rig_from_json_text(const std::string& text, const DoubleArray& vertices, const IntArray& triangles) {
@@ -417,7 +422,7 @@ PYBIND11_MODULE(facerig_native, m) {
       }, py::arg("positions"), py::arg("side"), "Largest distance between the eye's rims at these positions.")
       .def("to_json", &rig_to_json, "The rig file text (as facerig rig writes).");
   m.def("build_rig", &build_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
-        "The FaceRig of a head from a detect_landmarks result (its landmarks and frame).");
+        "The FaceRig of a head from a detect_landmarks result (its landmarks, frame and noise).");
   m.def("rig_from_json", &rig_from_json_text, py::arg("text"), py::arg("vertices"), py::arg("triangles"),
         "A FaceRig read back from its JSON text (muscle fields worked out again from their parameters).");
   m.def("parse_presets", &presets_of, py::arg("text"),

@@ -6,6 +6,11 @@
 
 namespace facerig {
 
+int smoothing_rounds(double bending, const NoiseOptions& o) {
+  if (!(bending < o.noisy_below)) return 0;
+  return static_cast<int>(std::lround(bending < o.very_noisy_below ? o.denoise_rounds_strong : o.denoise_rounds));
+}
+
 double bending_correlation(const Mesh& mesh, const Topology& topo, const Points& normals) {
   const int n = topo.vertex_count();
   const Points& x = mesh.vertices;

@@ -134,11 +134,6 @@ SurfaceAnalysis analyse_surface(const Mesh& mesh, const FrameOptions& options, T
   return a;
 }
 
-int smoothing_rounds(double bending, const GeometricOptions& o) {
-  if (!(bending < o.noisy_below)) return 0;
-  return static_cast<int>(std::lround(bending < o.very_noisy_below ? o.denoise_rounds_strong : o.denoise_rounds));
-}
-
 namespace {
 
 // The landmarks on the front of the face: all that levelling the frame needs.

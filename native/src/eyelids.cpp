@@ -344,9 +344,11 @@ std::unordered_set<int> round_jutting_skin(const std::vector<int>& upper_way, co
 // connected set of them, split by the line between its ends into the upper
 // and the lower rim. A hole in the skin (an eye
 // modelled without a socket) is such an opening too; lids modelled closed
-// have none.
-bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& lid_skin, const HeadFrame& f,
-               const Chart& inner, const Chart& outer, bool fitted, const EyelidOptions& o,
+// have none. The triangles are looked at with their corners at `x` (the
+// mesh's vertices, or a noisy surface's smoothed: build_eyelids), the rims'
+// nodes are charted where the mesh has them.
+bool find_rims(const Mesh& mesh, const Points& x, const Topology& topo, const std::vector<char>& lid_skin,
+               const HeadFrame& f, const Chart& inner, const Chart& outer, bool fitted, const EyelidOptions& o,
                std::vector<RimNode>& upper, std::vector<RimNode>& lower, Eyelid& lid) {
   const double span = std::abs(outer.s - inner.s);
   const double lo = std::min(inner.s, outer.s) - o.corner_margin * span;
@@ -358,7 +360,7 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
   const double clear = fitted ? (1 + o.lid_clearance) * lid.radius : 0.0;
   for (int v = 0; v < n; ++v) {
     if (!lid_skin[v] || topo.representative[v] != v) continue;
-    const Vec3 p = mesh.vertices.row(v).transpose();
+    const Vec3 p = x.row(v).transpose();
     const double r = (p - lid.centre).norm();
     at[v] = r < 2 * o.outer_reach * lid.radius ? chart(p, lid, f) : Chart{0, 0, r, r};  // (far: only r is looked at)
     outside[v] = r > clear;  // no other limit here: a limit would cut edges that look like rims
@@ -382,8 +384,7 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     if (!lid_skin[c[0]] || !lid_skin[c[1]] || !lid_skin[c[2]] || c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
     const double nearest = std::min({at[c[0]].r, at[c[1]].r, at[c[2]].r});
     if (nearest > o.outer_reach * lid.radius) continue;
-    const Vec3 p = mesh.vertices.row(c[0]).transpose(), q = mesh.vertices.row(c[1]).transpose(),
-               u = mesh.vertices.row(c[2]).transpose();
+    const Vec3 p = x.row(c[0]).transpose(), q = x.row(c[1]).transpose(), u = x.row(c[2]).transpose();
     const double f = double(topo.winding[t]) * (q - p).cross(u - p).dot((p + q + u) / 3 - lid.centre);
     near.push_back({c, f > 0 ? 1 : f < 0 ? -1 : 0, std::max({at[c[0]].r, at[c[1]].r, at[c[2]].r}),
                     outside[c[0]] && outside[c[1]] && outside[c[2]], nearest});
@@ -504,7 +505,8 @@ bool find_rims(const Mesh& mesh, const Topology& topo, const std::vector<char>& 
     const auto w = way.find(v);
     const double line = a.theta + (at[v].s - a.s) / std::max(b.s - a.s, 1e-300) * (b.theta - a.theta);
     const bool up = w != way.end() ? w->second > 0 : at[v].theta > line;
-    (up ? upper : lower).push_back({at[v].s, at[v].theta, at[v].rho, v});
+    const Chart c = chart(mesh.vertices.row(v).transpose(), lid, f);
+    (up ? upper : lower).push_back({c.s, c.theta, c.rho, v});
   }
   return rim_nodes(upper, lower, lid);
 }
@@ -833,13 +835,13 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
 
 Eyelid build_eyelid(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                     const std::vector<char>& lid_skin, const std::vector<std::vector<int>>& parts, const Vec3& inner, const Vec3& outer,
-                    const HeadFrame& f, const EyelidOptions& o, double most_gap) {
+                    const HeadFrame& f, const EyelidOptions& o, double most_gap, const Points& finding) {
   Eyelid lid;
   lid.axis = -f.left;  // about the right: a positive turn takes the front up
   place_eyeball(lid, mesh, parts, skin, inner, outer, f);
   std::vector<RimNode> upper, lower;
-  if (!find_rims(mesh, topo, lid_skin, f, chart(inner, lid, f), chart(outer, lid, f), lid.centre_from == kFitted, o,
-                 upper, lower, lid)) {
+  if (!find_rims(mesh, finding, topo, lid_skin, f, chart(inner, lid, f), chart(outer, lid, f),
+                 lid.centre_from == kFitted, o, upper, lower, lid)) {
     lid.note = "no opening between the lids (the eye is modelled closed): a blink moves nothing";
     return lid;
   }
@@ -1008,7 +1010,8 @@ std::vector<char> lid_surface(const Mesh& mesh, const std::vector<char>& skin) {
 }  // namespace
 
 EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& l,
-                        const HeadFrame& f, const EyelidOptions& o, const ExactMirror* mirror) {
+                        const HeadFrame& f, const EyelidOptions& o, const ExactMirror* mirror, const Points* finding) {
+  const Points& found_at = finding ? *finding : mesh.vertices;
   for (Landmark k : {Landmark::eye_inner_L, Landmark::eye_outer_L, Landmark::eye_inner_R, Landmark::eye_outer_R})
     if (!l[k].found)
       throw InputError(std::string("the eyelids need the eye corners; ") + landmark_name(k) + " is missing");
@@ -1017,7 +1020,7 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
   const double most_gap = o.mend_gap * (l[Landmark::eye_outer_L].position - l[Landmark::eye_outer_R].position).norm();
   EyelidRig rig;
   rig.left = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_L].position,
-                          l[Landmark::eye_outer_L].position, f, o, most_gap);
+                          l[Landmark::eye_outer_L].position, f, o, most_gap, found_at);
   if (mirror && !rig.left.vertices.empty()) {
     Eyelid own;  // (only for its eyeball's parts: what never moves)
     place_eyeball(own, mesh, parts, skin, l[Landmark::eye_inner_R].position, l[Landmark::eye_outer_R].position, f);
@@ -1027,7 +1030,7 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
     untangle_closed(rig.right, mesh, topo, skin, o, most_gap);
   } else {
     rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
-                             l[Landmark::eye_outer_R].position, f, o, most_gap);
+                             l[Landmark::eye_outer_R].position, f, o, most_gap, found_at);
   }
   return rig;
 }

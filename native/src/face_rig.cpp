@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "facerig/geometry.hpp"
 #include "facerig/mirror_landmarks.hpp"
 #include "facerig/spatial_grid.hpp"
 
@@ -59,7 +60,12 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
                         "put on the mirror plane");
   rig.muscles = build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr);
   rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw);
-  rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids, mirror.found ? &mirror : nullptr);
+  const int rounds = o.smoothing_rounds >= 0
+                         ? o.smoothing_rounds
+                         : smoothing_rounds(bending_correlation(mesh, topo, vertex_normals(mesh, topo)), NoiseOptions{});
+  const Points smoothed = rounds > 0 ? taubin_smoothed(mesh, topo, rounds) : Points();
+  rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids, mirror.found ? &mirror : nullptr,
+                              rounds > 0 ? &smoothed : nullptr);
   rig.landmarks = rig.muscles.muscles.placed;
   for (const auto& [k, h] : {std::pair{Landmark::jaw_hinge_L, rig.jaw.hinge_L}, std::pair{Landmark::jaw_hinge_R, rig.jaw.hinge_R}})
     if (!rig.landmarks[k].found) {
@@ -84,6 +90,11 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
   for (const auto& [lid, side] : {std::pair{&rig.eyelids.left, "left eye: "}, std::pair{&rig.eyelids.right, "right eye: "}})
     if (!lid->note.empty()) rig.notes.push_back(side + lid->note);
   return rig;
+}
+
+FaceRig build_face_rig(const Mesh& mesh, const Detection& d, RigOptions o) {
+  o.smoothing_rounds = d.smoothing_rounds;
+  return build_face_rig(mesh, d.landmarks, d.analysis.frame, o);
 }
 
 Points evaluate(const FaceRig& rig, const Points& rest, const Pose& pose) {

@@ -9,6 +9,28 @@
 
 namespace facerig {
 
+Points vertex_normals(const Mesh& mesh, const Topology& topo) {
+  Points normals = Points::Zero(mesh.vertices.rows(), 3);
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    if (!topo.winding[t]) continue;
+    const Eigen::Vector3i f = welded_triangle(mesh, topo, t);
+    const Vec3 p[3] = {mesh.vertices.row(f[0]), mesh.vertices.row(f[1]), mesh.vertices.row(f[2])};
+    const Vec3 cross = double(topo.winding[t]) * (p[1] - p[0]).cross(p[2] - p[0]);
+    if (!(cross.norm() > 0)) continue;
+    for (int c = 0; c < 3; ++c) normals.row(f[c]) += cross.transpose();
+  }
+  for (Eigen::Index v = 0; v < normals.rows(); ++v) {
+    const int r = topo.representative[v];
+    if (r != v) {
+      normals.row(v) = normals.row(r);
+      continue;
+    }
+    const double len = normals.row(v).norm();
+    if (len > 0) normals.row(v) /= len;
+  }
+  return normals;
+}
+
 SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo) {
   const Eigen::Index n = mesh.vertices.rows();
   SurfaceFields out;

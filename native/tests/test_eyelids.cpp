@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <set>
 
 #include "facerig/eyelids.hpp"
 #include "facerig/sphere_fit.hpp"
@@ -264,6 +265,31 @@ TEST(Eyelids, ABlinkSlidesAlongTheAxisInProportion) {
   x << 0.5, 0.2, 1.0;
   blink(x, lid, 0.5);
   EXPECT_TRUE(x.row(0).isApprox(Eigen::RowVector3d(0.35, 0.2, 1.0), 1e-12));
+}
+
+TEST(Eyelids, OnANoisySurfaceTheOpeningIsFoundWhereToldAndClosedWhereTheMeshIs) {
+  // Noise of about a tenth of the lid's edge. Told to look for the
+  // opening at the eye as modelled (what smoothing aims at), the rims are the
+  // clean eye's vertices, and the turns still close the noisy lid; the clean
+  // eye's own lid, turns worked out at the clean places, leaves it open by
+  // about the noise.
+  const Eye clean = eye();
+  Eye noisy = clean;
+  noisy.mesh = jittered(clean.mesh, 0.002, 3);
+  const Eyelid own = build_eyelids(clean.mesh, clean.topo, clean.skin, clean.l, clean.f).left;
+  const Eyelid lid =
+      build_eyelids(noisy.mesh, noisy.topo, noisy.skin, noisy.l, noisy.f, {}, nullptr, &clean.mesh.vertices).left;
+  auto as_set = [](const std::vector<int>& rim) { return std::set<int>(rim.begin(), rim.end()); };
+  EXPECT_EQ(as_set(lid.upper_rim), as_set(own.upper_rim));
+  EXPECT_EQ(as_set(lid.lower_rim), as_set(own.lower_rim));
+  auto closed_gap = [&](const Eyelid& l) {
+    Points closed = noisy.mesh.vertices;
+    blink(closed, l, 1.0);
+    return eyelid_gap(closed, l);
+  };
+  EXPECT_GT(eyelid_gap(noisy.mesh.vertices, lid), 0.4);
+  EXPECT_LT(closed_gap(lid), 0.02);
+  EXPECT_GT(closed_gap(own), 0.02);
 }
 
 TEST(Eyelids, AnEyeModelledClosedHasNothingToClose) {

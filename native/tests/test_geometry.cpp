@@ -41,6 +41,14 @@ TEST(TestMeshes, BuildersFaceOutwards) {
   EXPECT_NEAR(signed_volume(cube(0.5, 4)), 1.0, 1e-12);
 }
 
+TEST(VertexNormals, AreTheSurfaceFieldsNormalsToTheLastBit) {
+  // noise, and welded copies (a cube's faces stored apart) with it
+  for (const Mesh& m : {jittered(icosphere(1.0, 3), 0.01, 1), jittered(cube(1.0, 4), 0.01, 2)}) {
+    const Topology t = build_topology(m, default_weld_tolerance(m));
+    EXPECT_EQ(vertex_normals(m, t), compute_surface_fields(m, t).normals);
+  }
+}
+
 TEST(Curvature, SphereGaussianIsInverseRadiusSquared) {
   // Level 4 icosphere: 2562 vertices, edge ~ 0.08 r. Meyer's estimator has
   // O(h^2) error on such a near-regular mesh: measured worst case 0.14 % for K

@@ -10,6 +10,22 @@
 
 namespace facerig {
 
+// When a surface counts as noisy (bending_correlation below noisy_below)
+// and how many of Taubin's rounds smooth it then (denoise_rounds; below
+// very_noisy_below denoise_rounds_strong). Every clean head measured lies
+// at 0.71 or more; on ICT, the scan and the sample head with noise of a
+// twentieth of an edge (0.47-0.52) 10 rounds did best of 10, 20 and 30
+// (landmark mean 3.10 -> 2.76 % IOD), with noise of a fifth (-0.17-0.56)
+// 20 did (3.69 -> 3.18). Not at all: noisy_below = -1. (Doubles: the
+// detector sets its options by name, as numbers.)
+struct NoiseOptions {
+  double noisy_below = 0.65, very_noisy_below = 0.3, denoise_rounds = 10, denoise_rounds_strong = 20;
+};
+
+// How many rounds of smoothing a surface whose bending_correlation is
+// `bending` gets: 0 for a clean one.
+int smoothing_rounds(double bending, const NoiseOptions& options);
+
 // How alike neighbouring vertices bend, in [-1, 1]: the correlation, over
 // the welded vertices with neighbours, of each vertex's offset from the mean
 // of its one-ring along its normal (over its mean edge length, so that

@@ -87,9 +87,19 @@ struct EyelidRig {
 // InputError when the eye corners are missing. With `mirror` (a skin that is
 // its own mirror image across it) the right lid is the mirror image of the
 // left (its vertices, turns, stretches and rims), so both close alike.
+// With `finding` (the mesh's vertices smoothed, for a noisy surface:
+// denoise.hpp) the opening is found there and the turns are worked out at
+// the mesh's own vertices: noise of a twentieth of an edge tips single
+// triangles across the lines between lid, eyeball and socket lining (which
+// way they face, how far their corners lie from the centre), and the rims
+// then ran round the holes it made. ICT 7000-7011 and 7100-7107, the scan,
+// the sample head, the mask and MakeHuman, two seeds each: at that noise
+// eyes left open (> 1 % IOD) 20 -> 5 of 48 heads, heads folding in a blink
+// 5 -> 2; at a fifth of an edge 42 -> 33 and 27 -> 11. Lids built whole on
+// the smoothed copy, turns and all, folded 60-195 triangles a blink on ICT.
 EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                         const Landmarks& landmarks, const HeadFrame& frame, const EyelidOptions& options = {},
-                        const ExactMirror* mirror = nullptr);
+                        const ExactMirror* mirror = nullptr, const Points* finding = nullptr);
 
 // Turns each of the lid's vertices by amount * turn about the axis through
 // the centre, scales its distance from the axis by 1 + amount * stretch and

@@ -4,8 +4,10 @@
 #include <string>
 #include <vector>
 
+#include "facerig/denoise.hpp"
 #include "facerig/eyelids.hpp"
 #include "facerig/jaw.hpp"
+#include "facerig/landmarks.hpp"
 #include "facerig/muscle_rig.hpp"
 
 namespace facerig {
@@ -19,6 +21,11 @@ struct Followers {
 struct RigOptions {
   JawOptions jaw;
   EyelidOptions eyelids;
+  // A noisy surface has its eye openings found on a copy smoothed this many
+  // rounds (build_eyelids): those its detection smoothed it by
+  // (Detection::smoothing_rounds), or, below 0, as many as the detector's
+  // defaults would (the rig measures the noise itself then).
+  int smoothing_rounds = -1;
   // A part follows the skin when every vertex of it lies within this many
   // median skin edges of the skin (lashes touch it; teeth and eyeballs do not).
   double follow_edges = 2.0;
@@ -47,6 +54,8 @@ struct FaceRig {
 // InputError when the eye or mouth corners are missing.
 FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadFrame& frame,
                        const RigOptions& options = {});
+// The rig of a detected head: its landmarks, frame and smoothing rounds.
+FaceRig build_face_rig(const Mesh& mesh, const Detection& detection, RigOptions options = {});
 
 // Separate parts, other than `still` ones, that lie on the skin.
 Followers find_followers(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,

@@ -22,6 +22,10 @@ struct SurfaceFields {
 // values. Isolated vertices get zero curvature and a zero normal.
 SurfaceFields compute_surface_fields(const Mesh& mesh, const Topology& topo);
 
+// SurfaceFields::normals alone, the same to the last bit, at a tenth of the
+// cost (the rig's noise test needs only them).
+Points vertex_normals(const Mesh& mesh, const Topology& topo);
+
 // The paper's mode for very uneven meshes: only the sign of K counts
 // (-1, 0, +1), with |angle deficit| below `flat_angle` radians taken as 0.
 Eigen::VectorXi gaussian_sign(const SurfaceFields& fields, double flat_angle);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "facerig/colour_model.hpp"
+#include "facerig/denoise.hpp"
 #include "facerig/frame.hpp"
 #include "facerig/geometry.hpp"
 #include "facerig/mesh.hpp"
@@ -50,7 +51,9 @@ struct Landmarks {
 // eyes" proportions: eyes one fifth of the width out from the midline and a
 // little under a third of the face height above the nose tip, the mouth a
 // quarter of the width below it, the ears at the sides.
-struct GeometricOptions {
+// (Noise, NoiseOptions: a noisy surface is searched on a smoothed copy, and
+// the landmarks are put back on the input's own vertices.)
+struct GeometricOptions : NoiseOptions {
   double eye_seed_x = 0.19, eye_seed_y = 0.20, eye_radius = 0.12;
   double eye_corner_band = 0.02;  // the corners lie within this of the eye slit's mid-line
   double mouth_seed_y = -0.23, mouth_radius = 0.16;
@@ -83,15 +86,6 @@ struct GeometricOptions {
   double slit_band = 0.03, slit_gap = 0.05, slit_gap_edges = 4.0;
   double face_lean_degrees = 12.0;   // the eye line sits this far behind the mouth (pitch normalisation)
   double max_pitch_degrees = 30.0;   // larger pitch corrections are refused
-  // Noise (denoise.hpp): below noisy_below of bending_correlation the search
-  // runs on a copy smoothed by denoise_rounds of Taubin's rounds, below
-  // very_noisy_below by denoise_rounds_strong; the landmarks are then put
-  // back on the input's own vertices. Every clean head measured lies at
-  // 0.71 or more; on ICT, the scan and the sample head with noise of a
-  // twentieth of an edge (0.47-0.52) 10 rounds did best of 10, 20 and 30
-  // (landmark mean 3.10 -> 2.76 % IOD), with noise of a fifth (-0.17-0.56)
-  // 20 did (3.69 -> 3.18). Not at all: noisy_below = -1.
-  double noisy_below = 0.65, very_noisy_below = 0.3, denoise_rounds = 10, denoise_rounds_strong = 20;
 };
 
 // Every GeometricOptions field by name, so callers (CLI, Python, the JSON
@@ -148,10 +142,6 @@ std::vector<char> front_visible_skin(const Mesh& mesh, const Topology& topo, con
 // traces, when given, receives what each feature search looked at.
 Landmarks find_geometric_landmarks(const Mesh& mesh, const SurfaceAnalysis& analysis, const GeometricOptions& options,
                                    std::vector<SearchTrace>* traces = nullptr);
-
-// How many rounds of smoothing the detector gives a surface whose
-// bending_correlation (denoise.hpp) is `bending`: 0 for a clean one.
-int smoothing_rounds(double bending, const GeometricOptions& options);
 
 // The whole detector: validates the mesh (InputError on bad input), finds the
 // frame, the 13 geometric landmarks and, from the colour of the skin
