@@ -152,6 +152,21 @@ class AutoRigTest(RiggedSampleHead):
             half = self.native.evaluate(self.rest, **{"blink_" + side: 0.5})
             self.assertLess(np.linalg.norm(evaluated_positions(self.head) - half, axis=1).max(), 0.002 * self.iod)
 
+    def test_a_blink_during_an_expression_closes_as_the_native_rig_does(self):
+        # Shape keys add up, but a blink holds back the brow raisers' pull
+        # on the lids (the eyes stayed open 2-8 % IOD in surprise): the
+        # corrective keys, muscle times blink, must give the native pose.
+        for preset in ("surprise", "smile"):
+            with self.subTest(preset=preset):
+                set_controls(self.controller, **{preset: 1.0, "blink_L": 1.0, "blink_R": 1.0})
+                got = evaluated_positions(self.head)
+                expected = self.native.evaluate(self.rest, controls=dict(self.preset_controls(preset), blink=1.0))
+                self.assertLess(np.linalg.norm(got - expected, axis=1).max(), 0.002 * self.iod)
+                for side in "LR":
+                    self.assertLessEqual(self.native.eyelid_gap(got, side), 0.01 * self.iod, side)
+        keys = [k.name for k in self.head.data.shape_keys.key_blocks]
+        self.assertTrue(any("_hold_frontalis" in k for k in keys), keys)
+
     def test_rerun_replaces_only_its_own(self):
         before = (helpers.data_names(), [k.name for k in self.head.data.shape_keys.key_blocks],
                   [g.name for g in self.head.vertex_groups], [m.name for m in self.head.modifiers])

@@ -4,6 +4,7 @@ surprise, anger, disgust, blink, nothing far away moves, no flips, mirror
 symmetry) on the sample head and, when ../shared is there, on real heads."""
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -23,14 +24,28 @@ KNOWN_SHORTFALLS = {
     # One triangle turns over in viseme U (lips pushed forward).
     ("ict_7514_0.obj", "no_flip"): (1, "triangle folded in viseme_U"),
 }
+# Heads whose disgust, with a full blink on top, folds a sliver or a few
+# beside the nose, where the levators' pull already bunches the skin and
+# the blink holds part of it back; every other expression must still pass.
+DISGUST_WITH_BLINK_FOLDS = {"ict_7002_0.obj": 2, "ict_7003_0.obj": 1, "ict_7408_0.obj": 4, "ict_7810_0.obj": 1}
 
 
-def check_head(test, path, symmetric=False, jitter=0.0, seed=1):
+def check_blink_during_known(test, head, r):
+    folds = {name: int(n) for name, n in re.findall(r"(\w+) gap [\d.]+ % IOD, (\d+) folds", r.detail)}
+    test.assertLessEqual(r.value, 1.0, r.detail)
+    test.assertTrue(set(folds) <= {"disgust"}, r.detail)
+    test.assertLessEqual(folds.get("disgust", 0), DISGUST_WITH_BLINK_FOLDS[head.name], r.detail)
+
+
+def check_head(test, path, symmetric=False, jitter=0.0, seed=1, with_blink=True):
+    """Every check passes (with_blink: a blink on top of each expression too)."""
     head = rig_checks.Head(path, jitter=jitter, seed=seed)
-    for r in rig_checks.run_checks(head, symmetric):
+    for r in rig_checks.run_checks(head, symmetric, with_blink):
         with test.subTest(head=head.name, check=r.check):
             known = KNOWN_SHORTFALLS.get((head.name, r.check))
-            if known:
+            if r.check == "blink_during" and head.name in DISGUST_WITH_BLINK_FOLDS:
+                check_blink_during_known(test, head, r)
+            elif known:
                 test.assertLessEqual(r.value, known[0], "%s (%s): %s" % (r.check, known[1], r.detail))
             else:
                 test.assertTrue(r.passed, "%s: %s" % (r.check, r.detail))

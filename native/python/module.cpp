@@ -293,6 +293,8 @@ py::dict eyelid_of(const Eyelid& e) {
   out["turn"] = double_array(e.turn);
   out["stretch"] = double_array(e.stretch);
   out["slide"] = double_array(e.slide);
+  out["hold_vertices"] = int_array(e.hold_vertices);
+  out["hold"] = double_array(e.hold);
   out["upper_rim"] = int_array(e.upper_rim);
   out["lower_rim"] = int_array(e.lower_rim);
   out["eyeball_parts"] = e.eyeball_parts;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <optional>
 #include <unordered_map>
 #include <unordered_set>
@@ -988,6 +989,85 @@ Eyelid mirrored_lid(const Mesh& mesh, const Topology& topo, const std::vector<ch
   return out;
 }
 
+// Eyelid::hold_vertices and hold: all of the pull on the rims, between them
+// (in their common span along the axis) and within hold_band * R of a rim
+// vertex, for the closed lid lies squeezed there and any uneven pull folds
+// it; fading (raised cosine) to none at hold_gone * R, and with the
+// distance from the centre as the turns do (inner_reach to outer_reach).
+// Then `smoothing` rounds of averaging with the neighbours (0 beyond), the
+// rims held. ICT 7000-7011 and 7100-7107, the scan, the sample head, the
+// mask and MakeHuman, every expression with a full blink: holds fading with
+// the angle beyond the rims as the turns do, and ending where the turns end
+// at the corners, folded 147 triangles (the closed lid squeezed round the
+// corners); by the distance from the rims from 0.3 to 0.9 R 13, from 0.5
+// to 1.2 R 6; holding only the pull of muscles that part the rims left
+// eyes open (4.4 % IOD: they part them in part) and the cheeks pushed the
+// lower lid into the closed one (smile: 38).
+void hold_back(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const HeadFrame& f,
+               const EyelidOptions& o) {
+  if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return;
+  const Points& x = mesh.vertices;
+  const std::pair<double, double> span = rims_span(x, lid);
+  // the rims' angles at s, between their vertices (their zigzag kept)
+  auto angles = [&](const std::vector<int>& rim) {
+    std::vector<std::pair<double, double>> at;
+    for (int v : rim) {
+      const Chart c = chart(x.row(v).transpose(), lid, f);
+      at.emplace_back(c.s, c.theta);
+    }
+    std::sort(at.begin(), at.end());
+    return at;
+  };
+  const auto upper = angles(lid.upper_rim), lower = angles(lid.lower_rim);
+  auto theta_at = [](const std::vector<std::pair<double, double>>& rim, double s) {
+    const auto hi = std::lower_bound(rim.begin(), rim.end(), std::make_pair(s, -1e300));
+    if (hi == rim.begin()) return hi->second;
+    if (hi == rim.end()) return rim.back().second;
+    const auto lo = hi - 1;
+    const double t = hi->first > lo->first ? (s - lo->first) / (hi->first - lo->first) : 0.0;
+    return lo->second + t * (hi->second - lo->second);
+  };
+  std::unordered_set<int> rim;
+  std::vector<Vec3> rim_points;
+  for (const auto* r : {&lid.upper_rim, &lid.lower_rim})
+    for (int v : *r) rim.insert(topo.representative[v]), rim_points.push_back(x.row(v).transpose());
+  const int n = topo.vertex_count();
+  std::vector<double> at(static_cast<size_t>(n), 0.0);
+  std::vector<int> held;  // representatives
+  for (int v = 0; v < n; ++v) {
+    if (!skin[v] || topo.representative[v] != v) continue;
+    const Vec3 p = x.row(v).transpose();
+    if ((p - lid.centre).squaredNorm() >= std::pow(o.outer_reach * lid.radius, 2)) continue;
+    const Chart c = chart(p, lid, f);
+    if (std::abs(c.theta) > M_PI / 2) continue;
+    double hold = 1;
+    const bool between = c.s > span.first && c.s < span.second && c.theta <= theta_at(upper, c.s) &&
+                         c.theta >= theta_at(lower, c.s);
+    if (!rim.count(v) && !between) {
+      double d = std::numeric_limits<double>::infinity();
+      for (const Vec3& q : rim_points) d = std::min(d, (p - q).norm());
+      hold = fade((d / lid.radius - o.hold_band) / (o.hold_gone - o.hold_band));
+    }
+    hold *= fade((c.r / lid.radius - o.inner_reach) / (o.outer_reach - o.inner_reach));
+    if (hold > 0) at[v] = hold, held.push_back(v);
+  }
+  for (int k = 0; k < o.smoothing; ++k) {
+    std::vector<double> next = at;
+    for (int v : held) {
+      if (rim.count(v)) continue;
+      double sum = 0;
+      int count = 0;
+      topo.for_each_neighbour(v, [&](int u) { sum += at[u], ++count; });
+      if (count) next[v] = 0.5 * (at[v] + sum / count);
+    }
+    at = std::move(next);
+  }
+  for (int v = 0; v < n; ++v) {
+    const double h = at[topo.representative[v]];
+    if (skin[v] && h > 1e-6) lid.hold_vertices.push_back(v), lid.hold.push_back(h);
+  }
+}
+
 // The lids' own surface: the skin's largest part before welding. Film heads
 // weld eye occlusion shells, tear lines and lashes to the lid margins (ICT's
 // do), and a shell across the opening would hide it; as modelled those are
@@ -1032,19 +1112,42 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
     rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
                              l[Landmark::eye_outer_R].position, f, o, most_gap, found_at);
   }
+  for (Eyelid* lid : {&rig.left, &rig.right}) hold_back(*lid, mesh, topo, skin, f, o);
   return rig;
 }
 
+namespace {
+
+// Lid vertex i (lid.vertices[i]) of x blinked by `amount`.
+void blink_vertex(Points& x, const Eyelid& lid, size_t i, double amount) {
+  const Eigen::AngleAxisd turn(amount * lid.turn[i], lid.axis);
+  const int v = lid.vertices[i];
+  const Vec3 d = x.row(v).transpose() - lid.centre;
+  const double along = d.dot(lid.axis);
+  x.row(v) = (lid.centre + (along + amount * lid.slide[i]) * lid.axis +
+              (1 + amount * lid.stretch[i]) * (turn * (d - along * lid.axis)))
+                 .transpose();
+}
+
+}  // namespace
+
 void blink(Points& x, const Eyelid& lid, double amount) {
   if (amount == 0) return;
+  for (size_t i = 0; i < lid.vertices.size(); ++i) blink_vertex(x, lid, i, amount);
+}
+
+void blink_over(Points& x, const Points& rest, const Eyelid& lid, double amount) {
+  if (amount == 0) return;
+  for (size_t i = 0; i < lid.hold_vertices.size(); ++i) {
+    const int v = lid.hold_vertices[i];
+    x.row(v) = rest.row(v) + (1 - amount * lid.hold[i]) * (x.row(v) - rest.row(v));
+  }
   for (size_t i = 0; i < lid.vertices.size(); ++i) {
-    const Eigen::AngleAxisd turn(amount * lid.turn[i], lid.axis);
     const int v = lid.vertices[i];
-    const Vec3 d = x.row(v).transpose() - lid.centre;
-    const double along = d.dot(lid.axis);
-    x.row(v) = (lid.centre + (along + amount * lid.slide[i]) * lid.axis +
-                (1 + amount * lid.stretch[i]) * (turn * (d - along * lid.axis)))
-                   .transpose();
+    const Eigen::RowVector3d pull = x.row(v) - rest.row(v);
+    x.row(v) = rest.row(v);
+    blink_vertex(x, lid, i, amount);
+    x.row(v) += pull;
   }
 }
 

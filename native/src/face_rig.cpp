@@ -105,8 +105,8 @@ Points evaluate(const FaceRig& rig, const Points& rest, const Pose& pose) {
     if (!std::isfinite(b)) throw InputError("evaluate: the jaw angle and blinks must be finite");
   Points x = rest;
   add_fields(x, rig.muscles.fields, pose.contractions);
-  blink(x, rig.eyelids.left, pose.blink_L);
-  blink(x, rig.eyelids.right, pose.blink_R);
+  blink_over(x, rest, rig.eyelids.left, pose.blink_L);
+  blink_over(x, rest, rig.eyelids.right, pose.blink_R);
   turn_jaw(x, rig.jaw, pose.jaw);
   for (size_t i = 0; i < rig.followers.vertices.size(); ++i) {
     const int v = rig.followers.vertices[i], a = rig.followers.anchors[i];

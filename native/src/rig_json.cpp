@@ -37,6 +37,7 @@ Json eyelid_json(const Eyelid& e) {
   return {{"centre", vec(e.centre)},       {"axis", vec(e.axis)},         {"radius", e.radius},
           {"centre_from", e.centre_from},  {"eyeball_parts", e.eyeball_parts},
           {"vertices", e.vertices},        {"turn_radians", e.turn},      {"stretch", e.stretch}, {"slide", e.slide},
+          {"hold_vertices", e.hold_vertices}, {"hold", e.hold},
           {"upper_rim", e.upper_rim},
           {"lower_rim", e.lower_rim},      {"note", e.note}};
 }
@@ -53,6 +54,11 @@ Eyelid eyelid_from(const Json& j) {
   e.stretch = j.at("stretch").get<std::vector<double>>();
   // (rigs written before lids slid along the axis have none)
   e.slide = j.contains("slide") ? j.at("slide").get<std::vector<double>>() : std::vector<double>(e.vertices.size(), 0.0);
+  // (nor did rigs written before a blink held back the muscles' pull)
+  if (j.contains("hold_vertices")) {
+    e.hold_vertices = j.at("hold_vertices").get<std::vector<int>>();
+    e.hold = j.at("hold").get<std::vector<double>>();
+  }
   e.upper_rim = j.at("upper_rim").get<std::vector<int>>();
   e.lower_rim = j.at("lower_rim").get<std::vector<int>>();
   e.note = j.value("note", "");
@@ -173,6 +179,7 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
       check_indices(e->vertices, e->turn.size(), n, "eyelids");
       check_indices(e->vertices, e->stretch.size(), n, "eyelids");
       check_indices(e->vertices, e->slide.size(), n, "eyelids");
+      check_indices(e->hold_vertices, e->hold.size(), n, "eyelid holds");
       check_indices(e->upper_rim, e->upper_rim.size(), n, "eyelid rim");
       check_indices(e->lower_rim, e->lower_rim.size(), n, "eyelid rim");
     }

@@ -2,6 +2,7 @@
 // eyeball (a separate part), as film heads and the sample head have it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -290,6 +291,39 @@ TEST(Eyelids, OnANoisySurfaceTheOpeningIsFoundWhereToldAndClosedWhereTheMeshIs) 
   EXPECT_GT(eyelid_gap(noisy.mesh.vertices, lid), 0.4);
   EXPECT_LT(closed_gap(lid), 0.02);
   EXPECT_GT(closed_gap(own), 0.02);
+}
+
+TEST(Eyelids, ABlinkOverAPoseHoldsBackThePullThatWouldKeepItOpen) {
+  // The brow raisers' pull, as a field lifting the upper half of the head:
+  // the blink turned on top of it leaves the eye open by about the lift;
+  // over it, the rims meet as at rest and skin far from them keeps its pull.
+  const Eye e = eye();
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  ASSERT_FALSE(lid.hold_vertices.empty());
+  Points pulled = e.mesh.vertices;
+  for (Eigen::Index v = 0; v < pulled.rows(); ++v)
+    if (e.skin[v]) pulled(v, 1) += 0.15 * std::clamp(pulled(v, 1) / 0.5, 0.0, 1.0);
+  Points on_top = pulled, over = pulled, none = pulled;
+  blink(on_top, lid, 1.0);
+  blink_over(over, e.mesh.vertices, lid, 1.0);
+  blink_over(none, e.mesh.vertices, lid, 0.0);
+  EXPECT_GT(eyelid_gap(on_top, lid), 0.04);
+  EXPECT_LT(eyelid_gap(over, lid), 0.02);
+  EXPECT_EQ(none, pulled);
+  std::set<int> near(lid.hold_vertices.begin(), lid.hold_vertices.end());
+  near.insert(lid.vertices.begin(), lid.vertices.end());
+  int far = 0;
+  for (Eigen::Index v = 0; v < pulled.rows(); ++v)
+    if (e.skin[v] && !near.count(static_cast<int>(v))) {
+      EXPECT_EQ(over.row(v), pulled.row(v)) << v;
+      ++far;
+    }
+  EXPECT_GT(far, 100);
+  // Nothing pulled: the blink over the pose is the blink.
+  Points rest = e.mesh.vertices, plain = e.mesh.vertices;
+  blink(plain, lid, 0.7);
+  blink_over(rest, e.mesh.vertices, lid, 0.7);
+  EXPECT_EQ(rest, plain);
 }
 
 TEST(Eyelids, AnEyeModelledClosedHasNothingToClose) {

@@ -1,7 +1,8 @@
 """Writing a native FaceRig onto a Blender head, and taking it off again.
 
 `write` turns the rig into Blender data: one shape key per muscle at full
-contraction, in-between blink keys, ARKit-named keys, the jaw armature, a
+contraction, in-between blink keys, per eye and muscle a corrective key for
+what a blink holds back of the muscle's pull, ARKit-named keys, the jaw armature, a
 controller with a slider per control and preset, drivers from the sliders,
 preset Actions and pictures. `remove` deletes exactly that and puts back
 what it changed. Everything made is named with "FaceRig_" (the ARKit keys
@@ -53,6 +54,30 @@ class _Keys:
         positions = self.rig.evaluate(self.rest, **pose)
         self.names.append(shape_keys.add(self.head, name, positions, slider))
         return self.names[-1]
+
+
+def _hold_keys(head, native_rig, rest, side, terms, control, names):
+    """A full blink holds back the muscles' pull on and round the lids
+    (blink_over in the native rig), which shape keys, added to each other,
+    cannot do: per muscle that pulls there, a key of what the blink takes
+    off its pull (the native pose of both, less each alone), driven by the
+    muscle's contraction times the blink (clamped as the blink keys are)."""
+    blink = terms.get("blink_" + side, [])
+    closed = native_rig.evaluate(rest, **{"blink_" + side: 1.0})
+    size = float(np.abs(rest).max()) or 1.0
+    for i, muscle in enumerate(native_rig.muscle_names):
+        one = np.zeros(len(native_rig.muscle_names))
+        one[i] = 1.0
+        pulled = native_rig.evaluate(rest, contractions=one)
+        held = native_rig.evaluate(rest, contractions=one, **{"blink_" + side: 1.0}) - closed - (pulled - rest)
+        if np.abs(held).max() <= 1e-9 * size:
+            continue
+        name = shape_keys.add(head, "%sblink_%s_hold_%s" % (PREFIX, side, muscle), rest + held, (-1.0, 2.0))
+        names.append(name)
+        pull = terms.get(("muscle", i), [])
+        expression = "(%s)*clamp(%s, 0, 1)" % (drivers.linear_sum([c for c, _ in pull]),
+                                              drivers.linear_sum([c for c, _ in blink], len(pull)))
+        _drive_key(head, name, expression, pull + blink, control)
 
 
 def write(head, native_rig, rest, presets, arkit, options, scene, detection, progress=lambda f: None):
@@ -113,6 +138,7 @@ def _write(head, native_rig, rest, presets, arkit, options, scene, made, progres
         for k in range(1, steps + 1):
             name = keys.add("%sblink_%s_%d" % (PREFIX, side, k), **{"blink_" + side: k / steps})
             _drive_key(head, name, _blink_expression(total, k, steps), t, control)
+        _hold_keys(head, native_rig, rest, side, terms, control, made["shape_keys"])
     progress(0.55)
 
     for name in (arkit or {}):

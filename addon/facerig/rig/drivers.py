@@ -8,10 +8,10 @@ because Blender keeps at most 255 characters of an expression.
 MAX_EXPRESSION = 255
 
 
-def linear_sum(coefficients):
-    """'v0 + 0.3*v1 - 2*v2' for coefficients [1, 0.3, -2] (variable k is vk)."""
+def linear_sum(coefficients, first=0):
+    """'v0 + 0.3*v1 - 2*v2' for coefficients [1, 0.3, -2] (variable first + k is v<first + k>)."""
     text = ""
-    for k, c in enumerate(coefficients):
+    for k, c in enumerate(coefficients, first):
         term = "v%d" % k if abs(c) == 1.0 else "%.5g*v%d" % (abs(c), k)
         if not text:
             text = "-" + term if c < 0 else term

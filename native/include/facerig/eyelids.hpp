@@ -56,6 +56,9 @@ struct EyelidOptions {
   // inter-ocular distance (outer eye corners), or than they were before it:
   // a full blink closes to 1 %.
   double mend_gap = 0.0095;
+  // A full blink holds back all of the muscles' pull within hold_band * R
+  // of a rim (and between the rims), none beyond hold_gone * R (blink_over).
+  double hold_band = 0.5, hold_gone = 1.2;
 };
 
 struct Eyelid {
@@ -68,6 +71,11 @@ struct Eyelid {
   std::vector<double> turn;    // one each: radians at a full blink (negative: down)
   std::vector<double> stretch; // one each: relative change of the distance from the axis at a full blink
   std::vector<double> slide;   // one each: how far it moves along the axis at a full blink
+  // Skin vertices (the lid's and round it) and, one each, the share of the
+  // muscles' pull on them a full blink holds back (blink_over): 1 on the
+  // rims, between them and near them, fading away from them.
+  std::vector<int> hold_vertices;
+  std::vector<double> hold;
   std::vector<int> upper_rim, lower_rim;  // the rims' vertices, in order along the axis
   std::string note;            // when nothing moves: why (no opening: the eye is modelled closed)
 };
@@ -108,6 +116,17 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
 // cent) and never takes lid skin into the eyeball; the slide spreads a rim
 // that runs steeply (at the corners) along the line where the rims meet.
 void blink(Points& positions, const Eyelid& lid, double amount);
+
+// The lid blinked by `amount` over a pose: `positions` is `rest` moved by
+// the muscles. Each lid vertex goes where `blink` takes it at rest, plus
+// the muscles' pull, less amount * hold of it where it is held, so that a
+// full blink closes the lid as it was built whatever the muscles do (the
+// brow raisers lift the upper lid by up to 4 % IOD, and the blink turned
+// on top of them left it open). Linear in the pull: additive shape keys
+// (the muscles', the blink's, and per muscle and eye one corrective key of
+// -hold times the muscle's field, driven by the product of the two
+// controls) give the same.
+void blink_over(Points& positions, const Points& rest, const Eyelid& lid, double amount);
 
 // How far from closed the eye is at `positions`: the largest distance between
 // the upper and the lower rim (polylines in axis order) at the same place
