@@ -27,7 +27,7 @@ KNOWN_SHORTFALLS = {
 # Heads whose disgust, with a full blink on top, folds a sliver or a few
 # beside the nose, where the levators' pull already bunches the skin and
 # the blink holds part of it back; every other expression must still pass.
-DISGUST_WITH_BLINK_FOLDS = {"ict_7002_0.obj": 2, "ict_7003_0.obj": 1, "ict_7408_0.obj": 4, "ict_7810_0.obj": 1}
+DISGUST_WITH_BLINK_FOLDS = {"ict_7000_0.obj": 1, "ict_7002_0.obj": 2}
 
 
 def check_blink_during_known(test, head, r):

@@ -992,17 +992,22 @@ Eyelid mirrored_lid(const Mesh& mesh, const Topology& topo, const std::vector<ch
 // Eyelid::hold_vertices and hold: all of the pull on the rims, between them
 // (in their common span along the axis) and within hold_band * R of a rim
 // vertex, for the closed lid lies squeezed there and any uneven pull folds
-// it; fading (raised cosine) to none at hold_gone * R, and with the
-// distance from the centre as the turns do (inner_reach to outer_reach).
+// it; fading (raised cosine) to none at hold_gone * R (below the lower rim
+// hold_gone_below * R), and with the distance from the centre as the turns
+// do (inner_reach to outer_reach).
 // Then `smoothing` rounds of averaging with the neighbours (0 beyond), the
 // rims held. ICT 7000-7011 and 7100-7107, the scan, the sample head, the
-// mask and MakeHuman, every expression with a full blink: holds fading with
-// the angle beyond the rims as the turns do, and ending where the turns end
-// at the corners, folded 147 triangles (the closed lid squeezed round the
-// corners); by the distance from the rims from 0.3 to 0.9 R 13, from 0.5
-// to 1.2 R 6; holding only the pull of muscles that part the rims left
-// eyes open (4.4 % IOD: they part them in part) and the cheeks pushed the
-// lower lid into the closed one (smile: 38).
+// mask and MakeHuman, every expression with a full blink (folds): holds
+// fading with the angle beyond the rims, as the turns do, and ending where
+// the turns end at the corners 147 (the closed lid lies squeezed round the
+// corners); by the distance from the rims over 0.3-0.9 R 13, 0.5-1.2 R 6,
+// all in disgust (the levators bunch the skin beside the nose, and a hold
+// fading there folds it); and below the lower rim to 0.7 R 3 (0.65: 2,
+// 0.75: 2, 0.8: 5, 0.9: 14). On ICT 7200-7223 and 7800-7823, not looked at
+// while choosing, that last step took the heads failing from 20 to 8 (5 of
+// those fail their blink or expression alone). Holding only the pull of
+// muscles that part the rims left eyes open (4.4 % IOD: they part them in
+// part) and the cheeks pushed the lower lid into the closed one (smile: 38).
 void hold_back(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const HeadFrame& f,
                const EyelidOptions& o) {
   if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return;
@@ -1046,7 +1051,9 @@ void hold_back(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
     if (!rim.count(v) && !between) {
       double d = std::numeric_limits<double>::infinity();
       for (const Vec3& q : rim_points) d = std::min(d, (p - q).norm());
-      hold = fade((d / lid.radius - o.hold_band) / (o.hold_gone - o.hold_band));
+      const bool below = c.theta < theta_at(lower, std::clamp(c.s, span.first, span.second));
+      const double gone = below ? o.hold_gone_below : o.hold_gone;
+      hold = fade((d / lid.radius - o.hold_band) / (gone - o.hold_band));
     }
     hold *= fade((c.r / lid.radius - o.inner_reach) / (o.outer_reach - o.inner_reach));
     if (hold > 0) at[v] = hold, held.push_back(v);

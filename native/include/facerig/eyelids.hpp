@@ -57,8 +57,9 @@ struct EyelidOptions {
   // a full blink closes to 1 %.
   double mend_gap = 0.0095;
   // A full blink holds back all of the muscles' pull within hold_band * R
-  // of a rim (and between the rims), none beyond hold_gone * R (blink_over).
-  double hold_band = 0.5, hold_gone = 1.2;
+  // of a rim (and between the rims), none beyond hold_gone * R, below the
+  // lower rim none beyond hold_gone_below * R (blink_over, hold_back).
+  double hold_band = 0.5, hold_gone = 1.2, hold_gone_below = 0.7;
 };
 
 struct Eyelid {
