@@ -1013,25 +1013,18 @@ void hold_back(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
   if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return;
   const Points& x = mesh.vertices;
   const std::pair<double, double> span = rims_span(x, lid);
-  // the rims' angles at s, between their vertices (their zigzag kept)
-  auto angles = [&](const std::vector<int>& rim) {
-    std::vector<std::pair<double, double>> at;
+  // the rims through all their vertices (their zigzag kept), for rim_at
+  auto nodes = [&](const std::vector<int>& rim) {
+    std::vector<RimNode> out;
     for (int v : rim) {
       const Chart c = chart(x.row(v).transpose(), lid, f);
-      at.emplace_back(c.s, c.theta);
+      out.push_back({c.s, c.theta, c.rho, v});
     }
-    std::sort(at.begin(), at.end());
-    return at;
+    std::sort(out.begin(), out.end(), [](const RimNode& a, const RimNode& b) { return a.s < b.s; });
+    return out;
   };
-  const auto upper = angles(lid.upper_rim), lower = angles(lid.lower_rim);
-  auto theta_at = [](const std::vector<std::pair<double, double>>& rim, double s) {
-    const auto hi = std::lower_bound(rim.begin(), rim.end(), std::make_pair(s, -1e300));
-    if (hi == rim.begin()) return hi->second;
-    if (hi == rim.end()) return rim.back().second;
-    const auto lo = hi - 1;
-    const double t = hi->first > lo->first ? (s - lo->first) / (hi->first - lo->first) : 0.0;
-    return lo->second + t * (hi->second - lo->second);
-  };
+  const std::vector<RimNode> upper = nodes(lid.upper_rim), lower = nodes(lid.lower_rim);
+  auto theta_at = [](const std::vector<RimNode>& rim, double s) { return rim_at(rim, s).first; };
   std::unordered_set<int> rim;
   std::vector<Vec3> rim_points;
   for (const auto* r : {&lid.upper_rim, &lid.lower_rim})

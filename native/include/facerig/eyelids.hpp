@@ -96,6 +96,7 @@ struct EyelidRig {
 // InputError when the eye corners are missing. With `mirror` (a skin that is
 // its own mirror image across it) the right lid is the mirror image of the
 // left (its vertices, turns, stretches and rims), so both close alike.
+// Each lid also gets the holds blink_over uses (hold_vertices, hold).
 // With `finding` (the mesh's vertices smoothed, for a noisy surface:
 // denoise.hpp) the opening is found there and the turns are worked out at
 // the mesh's own vertices: noise of a twentieth of an edge tips single
