@@ -392,6 +392,7 @@ PYBIND11_MODULE(facerig_native, m) {
            py::arg("side"),
            "One eye ('L' or 'R'): {'centre', 'axis', 'radius', 'centre_from', 'vertices', 'turn' (radians at a\n"
            "full blink), 'stretch' (relative change of the distance from the axis), 'slide' (along the axis),\n"
+           "'hold_vertices', 'hold' (the share of the muscles' pull a full blink holds back there),\n"
            "'upper_rim', 'lower_rim', 'eyeball_parts', 'note'}.")
       .def_property_readonly("followers", [](const FaceRig& r) {
         py::dict d;
