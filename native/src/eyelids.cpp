@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <limits>
 #include <optional>
 #include <unordered_map>
 #include <unordered_set>
@@ -1029,6 +1028,7 @@ void hold_back(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
   std::vector<Vec3> rim_points;
   for (const auto* r : {&lid.upper_rim, &lid.lower_rim})
     for (int v : *r) rim.insert(topo.representative[v]), rim_points.push_back(x.row(v).transpose());
+  const SpatialGrid near_rim(rim_points, std::max(o.hold_gone, o.hold_gone_below) * lid.radius);
   const int n = topo.vertex_count();
   std::vector<double> at(static_cast<size_t>(n), 0.0);
   std::vector<int> held;  // representatives
@@ -1042,11 +1042,11 @@ void hold_back(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
     const bool between = c.s > span.first && c.s < span.second && c.theta <= theta_at(upper, c.s) &&
                          c.theta >= theta_at(lower, c.s);
     if (!rim.count(v) && !between) {
-      double d = std::numeric_limits<double>::infinity();
-      for (const Vec3& q : rim_points) d = std::min(d, (p - q).norm());
       const bool below = c.theta < theta_at(lower, std::clamp(c.s, span.first, span.second));
       const double gone = below ? o.hold_gone_below : o.hold_gone;
-      hold = fade((d / lid.radius - o.hold_band) / (gone - o.hold_band));
+      const int k = near_rim.nearest(p, gone * lid.radius);
+      const double d = k < 0 ? gone : (p - near_rim.point(k)).norm() / lid.radius;
+      hold = fade((d - o.hold_band) / (gone - o.hold_band));
     }
     hold *= fade((c.r / lid.radius - o.inner_reach) / (o.outer_reach - o.inner_reach));
     if (hold > 0) at[v] = hold, held.push_back(v);
