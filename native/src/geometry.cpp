@@ -19,15 +19,13 @@ Points vertex_normals(const Mesh& mesh, const Topology& topo) {
     if (!(cross.norm() > 0)) continue;
     for (int c = 0; c < 3; ++c) normals.row(f[c]) += cross.transpose();
   }
+  // (copies after every representative is done: one may come before its own)
   for (Eigen::Index v = 0; v < normals.rows(); ++v) {
-    const int r = topo.representative[v];
-    if (r != v) {
-      normals.row(v) = normals.row(r);
-      continue;
-    }
     const double len = normals.row(v).norm();
-    if (len > 0) normals.row(v) /= len;
+    if (topo.representative[v] == v && len > 0) normals.row(v) /= len;
   }
+  for (Eigen::Index v = 0; v < normals.rows(); ++v)
+    if (topo.representative[v] != v) normals.row(v) = normals.row(topo.representative[v]);
   return normals;
 }
 

@@ -56,28 +56,29 @@ class _Keys:
         return self.names[-1]
 
 
-def _hold_keys(head, native_rig, rest, side, terms, control, names):
+def _hold_keys(head, native_rig, rest, sides, terms, control, names):
     """A full blink holds back the muscles' pull on and round the lids
     (blink_over in the native rig), which shape keys, added to each other,
-    cannot do: per muscle that pulls there, a key of what the blink takes
-    off its pull (the native pose of both, less each alone), driven by the
-    muscle's contraction times the blink (clamped as the blink keys are)."""
-    blink = terms.get("blink_" + side, [])
-    closed = native_rig.evaluate(rest, **{"blink_" + side: 1.0})
-    size = float(np.abs(rest).max()) or 1.0
+    cannot do: per eye and muscle that pulls there, a key of what the blink
+    takes off its pull (the native pose of both, less each alone), driven by
+    the muscle's contraction times the blink (clamped as the blink keys are)."""
+    closed = {side: native_rig.evaluate(rest, **{"blink_" + side: 1.0}) for side in sides}
+    tiny = 1e-9 * (float(np.abs(rest).max()) or 1.0)
     for i, muscle in enumerate(native_rig.muscle_names):
         one = np.zeros(len(native_rig.muscle_names))
         one[i] = 1.0
         pulled = native_rig.evaluate(rest, contractions=one)
-        held = native_rig.evaluate(rest, contractions=one, **{"blink_" + side: 1.0}) - closed - (pulled - rest)
-        if np.abs(held).max() <= 1e-9 * size:
-            continue
-        name = shape_keys.add(head, "%sblink_%s_hold_%s" % (PREFIX, side, muscle), rest + held, (-1.0, 2.0))
-        names.append(name)
         pull = terms.get(("muscle", i), [])
-        expression = "(%s)*clamp(%s, 0, 1)" % (drivers.linear_sum([c for c, _ in pull]),
-                                              drivers.linear_sum([c for c, _ in blink], len(pull)))
-        _drive_key(head, name, expression, pull + blink, control)
+        for side in sides:
+            held = native_rig.evaluate(rest, contractions=one, **{"blink_" + side: 1.0}) - closed[side] - (pulled - rest)
+            if np.abs(held).max() <= tiny:
+                continue
+            name = shape_keys.add(head, "%sblink_%s_hold_%s" % (PREFIX, side, muscle), rest + held, (-1.0, 2.0))
+            names.append(name)
+            blink = terms.get("blink_" + side, [])
+            expression = "(%s)*clamp(%s, 0, 1)" % (drivers.linear_sum([c for c, _ in pull]),
+                                                  drivers.linear_sum([c for c, _ in blink], len(pull)))
+            _drive_key(head, name, expression, pull + blink, control)
 
 
 def write(head, native_rig, rest, presets, arkit, options, scene, detection, progress=lambda f: None):
@@ -130,15 +131,15 @@ def _write(head, native_rig, rest, presets, arkit, options, scene, made, progres
     progress(0.4)
 
     steps = made["blink_steps"] = int(options.get("blink_steps", 4))
-    for side in ("L", "R"):
-        if len(native_rig.eyelid(side)["vertices"]) == 0:   # an eye modelled closed: the native notes say so
-            continue
+    # (an eye modelled closed has no lid: the native notes say so)
+    sides = [side for side in ("L", "R") if len(native_rig.eyelid(side)["vertices"])]
+    for side in sides:
         t = terms.get("blink_" + side, [])
         total = drivers.linear_sum([c for c, _ in t])
         for k in range(1, steps + 1):
             name = keys.add("%sblink_%s_%d" % (PREFIX, side, k), **{"blink_" + side: k / steps})
             _drive_key(head, name, _blink_expression(total, k, steps), t, control)
-        _hold_keys(head, native_rig, rest, side, terms, control, made["shape_keys"])
+    _hold_keys(head, native_rig, rest, sides, terms, control, made["shape_keys"])
     progress(0.55)
 
     for name in (arkit or {}):
