@@ -109,6 +109,36 @@ def shared_path(*parts):
     return path
 
 
+def decimate(obj, ratio):
+    """Blender's Decimate (collapse, keeping `ratio` of the faces) applied to
+    obj: another, irregular triangulation (large triangles where the surface
+    is flat), UVs kept."""
+    modifier = obj.modifiers.new("decimate", 'DECIMATE')
+    modifier.ratio = ratio
+    modifier.use_collapse_triangulate = True
+    bpy.ops.object.modifier_apply(modifier=modifier.name)
+
+
+def decimated(path, ratio):
+    """The OBJ head at `path`, decimated (decimate) and written next to it,
+    materials and textures kept. Leaves an empty scene."""
+    out = "%s_decimated_%d.obj" % (path[:-4], round(100 * ratio))
+    if not os.path.isfile(out):
+        fresh_scene()
+        decimate(import_obj(path), ratio)
+        bpy.ops.export_scene.obj(filepath=out, axis_forward='-Z', axis_up='Y', use_selection=True,
+                                 use_materials=True, use_triangles=False, path_mode='ABSOLUTE')
+    fresh_scene()
+    return out
+
+
+def native_rig(rest, triangles, detection):
+    """The native rig built as the add-on builds it (made to pose the
+    add-on's presets without folds), to compare the Blender rig with."""
+    from facerig import data_files, native
+    return native.get().build_rig(rest, triangles, detection, presets=data_files.read_text("presets.json"))
+
+
 def import_obj(path):
     """Imports an OBJ as one mesh object (Blender's importer, +Y up / -Z forward)."""
     before = set(bpy.data.objects)

@@ -52,7 +52,7 @@ class RiggedSampleHead(unittest.TestCase):
             self.summary = api.auto_rig(self.head)
             self.controller = api.controller(self.head)
             self.rest, self.triangles, _ = mesh_io.mesh_arrays(self.head, with_uvs=False)
-            self.native = native.get().build_rig(self.rest, self.triangles, api.rig_info(self.head)["detection"])
+            self.native = helpers.native_rig(self.rest, self.triangles, api.rig_info(self.head)["detection"])
             lm = self.native.landmarks
             self.iod = float(np.linalg.norm(np.subtract(lm["eye_outer_L"]["xyz"], lm["eye_outer_R"]["xyz"])))
 
@@ -237,7 +237,7 @@ class SharedHeadTest(unittest.TestCase):
         head = helpers.import_obj(helpers.shared_path("data", "ict_facekit", "neutral.obj"))
         api.auto_rig(head)
         rest, triangles, _ = mesh_io.mesh_arrays(head, with_uvs=False)
-        rig = native.get().build_rig(rest, triangles, api.rig_info(head)["detection"])
+        rig = helpers.native_rig(rest, triangles, api.rig_info(head)["detection"])
         lm = rig.landmarks
         iod = float(np.linalg.norm(np.subtract(lm["eye_outer_L"]["xyz"], lm["eye_outer_R"]["xyz"])))
         controller = api.controller(head)
@@ -262,7 +262,7 @@ class TransformedHeadTest(RiggedSampleHead):
         summary = api.auto_rig(self.head)
         self.rest, triangles, _ = mesh_io.mesh_arrays(self.head, with_uvs=False)
         detection = api.rig_info(self.head)["detection"]
-        rig = native.get().build_rig(self.rest, triangles, detection)
+        rig = helpers.native_rig(self.rest, triangles, detection)
         lm = rig.landmarks
         iod = float(np.linalg.norm(np.subtract(lm["eye_outer_L"]["xyz"], lm["eye_outer_R"]["xyz"])))
         world = mesh_io.world_matrix(self.head)

@@ -164,6 +164,14 @@ class SharedHeadsRigTest(unittest.TestCase):
         for obj, _ in helpers.ict_textured_heads((7001, 7008)):
             check_head(self, obj, jitter=3e-4, seed=1)
 
+    def test_decimated_identities_pass(self):
+        # Another, irregular triangulation: a third of the faces, large
+        # triangles across the cheeks. The zygomatic major with the zygomatic
+        # minor folded 1-2 of those in a smile before each expression's
+        # muscles were unfolded together.
+        for obj, _ in helpers.ict_textured_heads((7000, 7004)):
+            check_head(self, helpers.decimated(obj, 0.35))
+
     def test_makehuman_head_passes(self):
         # Another topology, coarse, no texture (its upper lip rose 0.2 % IOD in disgust).
         check_head(self, self.path("makehuman/makehuman_head.obj"))

@@ -100,10 +100,7 @@ class SharedHeadTest(unittest.TestCase):
         Decimate, collapse, applied) and detected: world landmarks."""
         helpers.fresh_scene()
         head = helpers.import_obj(obj_path)
-        decimate = head.modifiers.new("decimate", 'DECIMATE')
-        decimate.ratio = ratio
-        decimate.use_collapse_triangulate = True
-        bpy.ops.object.modifier_apply(modifier=decimate.name)
+        helpers.decimate(head, ratio)
         return helpers.world_landmarks(api.detect_landmarks(head), head)
 
     def test_decimated_heads_keep_their_eye_corners(self):

@@ -143,8 +143,9 @@ def check_ict_order(mesh, ict_triangles, path):
         raise ValueError('%s: triangles differ from ICT neutral.obj (vertex order changed?)' % path)
 
 
-def rig_head(native, head, ict_triangles):
-    """Read, detect, build. Returns (rest vertices, rig, inter-ocular distance,
+def rig_head(native, head, ict_triangles, presets_text):
+    """Read, detect, build (made to pose the presets without folds, as the
+    add-on builds it). Returns (rest vertices, rig, inter-ocular distance,
     note on where the IOD came from)."""
     mesh = native.read_obj(head['mesh'], load_images=True)
     check_ict_order(mesh, ict_triangles, head['mesh'])
@@ -153,7 +154,7 @@ def rig_head(native, head, ict_triangles):
     det = native.detect_landmarks(verts, mesh['triangles'], uvs=mesh.get('corner_uvs'),
                                   triangle_materials=mesh.get('triangle_material'),
                                   images=mesh.get('images'))
-    rig = native.build_rig(verts, mesh['triangles'], det)
+    rig = native.build_rig(verts, mesh['triangles'], det, presets=presets_text)
     iod, source = le.inter_ocular(le.landmark_points(ref_doc)), 'reference'
     if iod is None:
         iod, source = le.inter_ocular(le.landmark_points(det)), 'detected'
@@ -341,6 +342,8 @@ def main(argv):
     native = import_native(args.repo)
     with open(os.path.join(args.repo, 'native', 'data', 'arkit.json')) as f:
         arkit = native.parse_presets(f.read())
+    with open(os.path.join(args.repo, 'native', 'data', 'presets.json')) as f:
+        presets_text = f.read()
     compared, uncontrolled = pair_shapes(arkit, load_artist_shapes(args.shared))
 
     ict_triangles = native.read_obj(neutral_head(args.shared)['mesh'], load_images=False)['triangles']
@@ -348,7 +351,7 @@ def main(argv):
     per_head, iods, closure = {}, {}, {}
     for head in heads_to_measure(args):
         try:
-            rest, rig, iod, source = rig_head(native, head, ict_triangles)
+            rest, rig, iod, source = rig_head(native, head, ict_triangles, presets_text)
         except (ValueError, RuntimeError, native.InputError) as e:
             print('%s: skipped: %s' % (head['name'], e), file=sys.stderr)
             continue

@@ -79,15 +79,17 @@ class Head:
         self.triangles = m["triangles"]
         self.detection = fn.detect_landmarks(self.rest, self.triangles, uvs=m.get("corner_uvs"),
                                              triangle_materials=m["triangle_material"], images=m.get("images"))
-        self.rig = fn.build_rig(self.rest, self.triangles, self.detection)
+        with open(presets_path) as f:
+            presets_text = f.read()
+        # (the rig is made to pose the presets checked here without folds)
+        self.rig = fn.build_rig(self.rest, self.triangles, self.detection, presets=presets_text)
         fields = fn.surface_fields(self.rest, self.triangles)
         self.part = fields["part"]
         self.skin = self.part == np.bincount(self.part).argmax()
         # the skin as modelled, without the shells and lashes welded onto it
         piece = fields["piece"]
         self.skin_proper = self.skin & (piece == np.bincount(piece[self.skin]).argmax())
-        with open(presets_path) as f:
-            self.presets = {p["name"]: p["controls"] for p in fn.parse_presets(f.read())}
+        self.presets = {p["name"]: p["controls"] for p in fn.parse_presets(presets_text)}
         frame = self.detection["frame"]
         self.left, self.up, self.front = (np.asarray(frame[k], float) for k in ("left", "up", "front"))
         self.nose = np.asarray(frame["nose_tip"], float)

@@ -187,8 +187,11 @@ def _options(options):
     return o
 
 
-def _presets(module, path):
-    text = data_files.read_text("presets.json") if path is None else _read(path, "presets")
+def _presets_text(path):
+    return data_files.read_text("presets.json") if path is None else _read(path, "presets")
+
+
+def _presets(module, text):
     try:
         return module.parse_presets(text)
     except module.InputError as e:
@@ -234,12 +237,14 @@ def _build(obj, o, detection, scene, progress, timings):
     module = native.get()
     rest, triangles, _ = mesh_io.mesh_arrays(obj, with_uvs=False)
     t0 = time.perf_counter()
+    presets_text = _presets_text(o["presets"])
+    presets = _presets(module, presets_text)
     try:
-        native_rig = module.build_rig(rest, triangles, detection)
+        # (the muscles are made to pose these presets without folds)
+        native_rig = module.build_rig(rest, triangles, detection, presets=presets_text)
     except module.InputError as e:
         raise FaceRigError("'%s': %s" % (obj.name, e)) from None
     fields = module.surface_fields(rest, triangles) if o["pictures"] else None
-    presets = _presets(module, o["presets"])
     timings["rig"] = (time.perf_counter() - t0) * 1000
     t0 = time.perf_counter()
     made = rig_build.write(obj, native_rig, rest, presets, _arkit() if o["arkit_shapes"] else None,

@@ -1,7 +1,8 @@
 // Benchmarks of the rig: building it from landmarks (muscle fields, jaw,
 // eyelids, followers) and posing it with evaluate, on the Lee Perry-Smith
 // scan (8.8k vertices) and the ICT head (26.7k). Landmarks are detected once,
-// outside the timed loop. Targets (issue 4): build <= 10 ms on the scan;
+// outside the timed loop; the rig is made to pose the shipped presets without
+// folds, as the CLI and the add-on make it. Targets (issue 4): build <= 10 ms on the scan;
 // evaluate >= 2000 poses/s on the scan, >= 1000 on ICT, one core.
 #include <benchmark/benchmark.h>
 
@@ -13,6 +14,12 @@
 
 namespace facerig {
 namespace {
+
+RigOptions shipped_options() {
+  RigOptions o;
+  o.expressions = load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/presets.json");
+  return o;
+}
 
 struct Prepared {
   const Mesh* mesh = nullptr;
@@ -35,7 +42,7 @@ const Prepared* prepared(const std::string& relative, double noise = 0) {
     }
     if (slot->mesh) {
       slot->detection = detect_landmarks(*slot->mesh, {}, load_material_textures(*slot->mesh));
-      slot->rig = build_face_rig(*slot->mesh, slot->detection);
+      slot->rig = build_face_rig(*slot->mesh, slot->detection, shipped_options());
     }
   }
   return slot->mesh ? slot.get() : nullptr;
@@ -44,8 +51,9 @@ const Prepared* prepared(const std::string& relative, double noise = 0) {
 void build_on(benchmark::State& state, const std::string& head, double noise = 0) {
   const Prepared* p = prepared(head, noise);
   if (!require(state, p ? p->mesh : nullptr, head)) return;
+  const RigOptions options = shipped_options();
   for (auto _ : state)
-    benchmark::DoNotOptimize(build_face_rig(*p->mesh, p->detection));
+    benchmark::DoNotOptimize(build_face_rig(*p->mesh, p->detection, options));
 }
 
 // A busy pose: the smile preset with the jaw half open and both eyes half

@@ -34,8 +34,10 @@ constexpr const char* kUsage =
     "  train-texture  fit the lip and brow colour models to labelled heads; LABELS is an image in\n"
     "           the texture's UV space (red = lips, green = brows) or JSON {\"lips\": [vertex...], \"brows\": [...]}\n"
     "       facerig rig MESH.obj -o RIG.json [--up x,y,z] [--front x,y,z] [--texture-models M.json]\n"
+    "                   [--presets P.json]\n"
     "  rig      detect the landmarks and build the muscle rig: every muscle with its parameters, the jaw's\n"
-    "           axis and weights, the eyelids' pivots and turns (JSON; edit it and pose with it)\n"
+    "           axis and weights, the eyelids' pivots and turns (JSON; edit it and pose with it); the\n"
+    "           muscles are made to pose P.json's expressions (default: the shipped table) without folds\n"
     "       facerig pose MESH.obj --rig RIG.json [--presets P.json] [--expression NAME[=WEIGHT]]...\n"
     "                    [--set CONTROL=VALUE]... -o POSED.obj\n"
     "  pose     pose the head with its rig and write it as OBJ (everything but the positions kept);\n"
@@ -125,12 +127,17 @@ int detect(const std::vector<std::string>& args) {
 
 int rig(const std::vector<std::string>& args) {
   facerig::DetectOptions options;
+  std::string presets_path = FACERIG_PRESETS_FILE;
   const Command c = parse_command("rig", args, [&](const std::string& a, auto& value) {
-    return detect_flag(a, value, options);
+    if (a != "--presets") return detect_flag(a, value, options);
+    presets_path = value();
+    return true;
   });
   const facerig::Mesh mesh = facerig::read_obj(c.mesh_path);
+  facerig::RigOptions rig_options;
+  rig_options.expressions = facerig::load_presets(presets_path);
   const facerig::Detection d = facerig::detect_landmarks(mesh, options, textures_of(mesh));
-  const facerig::FaceRig r = facerig::build_face_rig(mesh, d);
+  const facerig::FaceRig r = facerig::build_face_rig(mesh, d, rig_options);
   for (const std::string& n : r.notes) std::cerr << "facerig: note: " << n << "\n";
   write_text(c.out_path, facerig::rig_to_json(r));
   return 0;

@@ -239,7 +239,8 @@ Points points_of(const DoubleArray& a, const char* what) {
 }
 
 // The rig of a head from a detect_landmarks result (its landmarks and frame).
-FaceRig build_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection) {
+FaceRig build_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection,
+                  const std::optional<std::string>& presets) {
   const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
   validate(mesh);
   const auto [l, f] = detection_from_dict(detection);
@@ -248,6 +249,7 @@ FaceRig build_rig(const DoubleArray& vertices, const IntArray& triangles, const 
     const py::dict noise = detection["noise"].cast<py::dict>();
     if (noise.contains("smoothing_rounds")) options.smoothing_rounds = noise["smoothing_rounds"].cast<int>();
   }
+  if (presets) options.expressions = parse_presets(*presets);
   return build_face_rig(mesh, l, f, options);
 }
 
@@ -425,7 +427,10 @@ PYBIND11_MODULE(facerig_native, m) {
       }, py::arg("positions"), py::arg("side"), "Largest distance between the eye's rims at these positions.")
       .def("to_json", &rig_to_json, "The rig file text (as facerig rig writes).");
   m.def("build_rig", &build_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
-        "The FaceRig of a head from a detect_landmarks result (its landmarks, frame and noise).");
+        py::arg("presets") = py::none(),
+        "The FaceRig of a head from a detect_landmarks result (its landmarks, frame and noise). `presets`: a\n"
+        "presets table's JSON text (native/data/presets.json's format) whose expressions the muscles are made\n"
+        "to pose without folds (None: each muscle on its own and the built-in pairs only).");
   m.def("rig_from_json", &rig_from_json_text, py::arg("text"), py::arg("vertices"), py::arg("triangles"),
         "A FaceRig read back from its JSON text (muscle fields worked out again from their parameters).");
   m.def("parse_presets", &presets_of, py::arg("text"),

@@ -58,7 +58,7 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
   if (mirror.found)
     rig.notes.push_back("the skin is mirror-symmetric: landmark pairs averaged with their mirror images, the frame "
                         "put on the mirror plane");
-  rig.muscles = build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr);
+  rig.muscles = build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr, o.expressions);
   rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw);
   const int rounds = o.smoothing_rounds >= 0
                          ? o.smoothing_rounds

@@ -17,7 +17,7 @@ namespace {
 // 1-5 rounds on the 16 heads checked (sample head, scan, MediaPipe, ICT
 // neutral and 7000-7011); the cap bounds a pathological mesh.
 constexpr int kUnfoldRounds = 30;
-// Passes over the pairs that contract together (unfold_pairs).
+// Passes over the muscles that contract together (unfold_together).
 constexpr int kPairPasses = 4;
 
 // The skin vertex nearest p.
@@ -81,69 +81,182 @@ constexpr SideBySide kSideBySide[] = {
     {"zygomatic_major", "risorius", 1},
 };
 
-// Muscles that contract together (kSideBySide, and each muscle with its
-// mirror partner where their fields meet), unfolded pair by pair, pass after
-// pass until a pass eases nothing (at most kPairPasses): easing one pair
-// changes a field another pair shares.
-// Mirror partners meet at the midline (on the scan and ICT heads: the
-// levators, the frontalis, the zygomatics' cones across the lips, the
-// chin's muscles), every symmetric expression contracts the two
+// Muscles that contract together, unfolded as one (unfold_fields): the
+// first `held` stay as they are.
+struct Together {
+  std::vector<MuscleField*> fields;
+  std::vector<double> contractions;
+  size_t held = 0;
+};
+
+MuscleField* named(std::vector<MuscleField>& fields, const std::string& name) {
+  for (MuscleField& f : fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+// kSideBySide's pairs, and each muscle with its mirror partner where their
+// fields meet. Mirror partners meet at the midline (on the scan and ICT
+// heads: the levators, the frontalis, the zygomatics' cones across the lips,
+// the chin's muscles), every symmetric expression contracts the two
 // together, and neither one's own unfolding sees what their sum does there:
 // ICT 7709's disgust turned a triangle under the nose over, the two levators
-// pulling it up from both sides. Eased both, as the levators are. One pass
-// of each kind did not do: the mirror pass eased ICT 7810's left levator
-// and its pair with the alaeque nasi then folded a triangle by the nose wing,
-// and in the other order the side pass folded 7709's again.
-void unfold_pairs(std::vector<MuscleField>& fields, const Mesh& mesh, const Topology& topo) {
-  auto named = [&](const std::string& name) -> MuscleField* {
-    for (MuscleField& f : fields)
-      if (f.name == name) return &f;
-    return nullptr;
-  };
-  struct Pair {
-    MuscleField *a, *b;
-    size_t held;
-  };
-  std::vector<Pair> pairs;
+// pulling it up from both sides. Eased both, as the levators are.
+std::vector<Together> pairs_together(std::vector<MuscleField>& fields) {
+  std::vector<Together> pairs;
   for (const SideBySide& pair : kSideBySide)
     for (const char* side : {"_L", "_R"}) {
-      MuscleField* fa = named(std::string(pair.first) + side);
-      MuscleField* fb = named(std::string(pair.second) + side);
-      if (fa && fb) pairs.push_back({fa, fb, pair.held});
+      MuscleField* fa = named(fields, std::string(pair.first) + side);
+      MuscleField* fb = named(fields, std::string(pair.second) + side);
+      if (fa && fb) pairs.push_back({{fa, fb}, {1.0, 1.0}, pair.held});
     }
   for (MuscleField& left : fields) {
     if (left.name.size() < 2 || left.name.compare(left.name.size() - 2, 2, "_L") != 0) continue;
-    MuscleField* right = named(left.name.substr(0, left.name.size() - 2) + "_R");
+    MuscleField* right = named(fields, left.name.substr(0, left.name.size() - 2) + "_R");
     if (!right) continue;
     std::vector<int> a = left.vertices, b = right->vertices, shared;
     std::sort(a.begin(), a.end());
     std::sort(b.begin(), b.end());
     std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(shared));
-    if (!shared.empty()) pairs.push_back({&left, right, 0});
+    if (!shared.empty()) pairs.push_back({{&left, right}, {1.0, 1.0}, 0});
   }
-  // A pair runs again only when another pair has eased one of its fields
-  // since it last ran (each field's version counts its easings).
+  return pairs;
+}
+
+// Each expression's muscles (MuscleRig::together), the ones it contracts
+// most held: the expression's own mover stays, its helpers give way where
+// their sum folds the skin. On ICT 7000-7011 decimated to a third and to a
+// seventh of their faces (large triangles across the cheeks) the zygomatic
+// major with the zygomatic minor folded 1-2 cheek triangles in a smile on 6
+// of the 24, though neither does alone (and fear or disgust 1 on 3 more);
+// easing the major as well (the pair as one of kSideBySide) left a mouth
+// corner rising 2.9 % IOD instead of 3.1.
+std::vector<Together> expressions_together(std::vector<MuscleField>& fields, const std::vector<Preset>& together) {
+  std::vector<Together> sets;
+  for (const Preset& p : together) {
+    std::vector<std::pair<double, MuscleField*>> used;
+    for (const auto& [name, value] : p.controls)
+      if (MuscleField* f = named(fields, name)) used.emplace_back(value, f);
+    std::stable_sort(used.begin(), used.end(),
+                     [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
+    Together t;
+    for (const auto& [value, f] : used) {
+      t.fields.push_back(f);
+      t.contractions.push_back(value);
+      if (std::abs(value) == std::abs(used.front().first)) ++t.held;
+    }
+    if (t.held == used.size()) t.held = 0;  // (no helpers: all of them give way alike)
+    if (t.fields.size() >= 2) sets.push_back(std::move(t));
+  }
+  return sets;
+}
+
+// Whether muscles contracted together turn any triangle they reach over:
+// the quick test before unfold_fields, which sets up for mending and costs
+// several times as much (most sets fold nothing; testing every expression
+// in unfold_fields alone put 1.4 ms on the scan's rig).
+class FoldTest {
+ public:
+  FoldTest(const Mesh& mesh, const Topology& topo)
+      : mesh_(mesh), topo_(topo), x_(mesh.vertices), seen_(static_cast<size_t>(mesh.triangles.rows()), 0) {}
+
+  bool folds(const Together& t) {
+    ++stamp_;
+    reached_.clear();
+    for (size_t m = 0; m < t.fields.size(); ++m) {
+      const MuscleField& f = *t.fields[m];
+      for (size_t i = 0; i < f.vertices.size(); ++i) {
+        const int v = f.vertices[i];
+        x_.row(v) += t.contractions[m] * f.displacement[i].transpose();
+        const int r = topo_.representative[v];
+        for (int k = topo_.face_offsets[r]; k < topo_.face_offsets[r + 1]; ++k)
+          if (seen_[topo_.faces[k]] != stamp_) {
+            seen_[topo_.faces[k]] = stamp_;
+            reached_.push_back(topo_.faces[k]);
+          }
+      }
+    }
+    const bool any = std::any_of(reached_.begin(), reached_.end(), [&](int tri) { return turned_over(mesh_, x_, tri); });
+    for (const MuscleField* f : t.fields)
+      for (int v : f->vertices) x_.row(v) = mesh_.vertices.row(v);
+    return any;
+  }
+
+ private:
+  const Mesh& mesh_;
+  const Topology& topo_;
+  Points x_;
+  std::vector<unsigned> seen_;
+  unsigned stamp_ = 0;
+  std::vector<int> reached_;
+};
+
+// The sets unfolded one by one, pass after pass until a pass eases nothing
+// (at most kPairPasses): easing one set changes a field another shares. One
+// pass did not do: the mirror pairs eased ICT 7810's left levator and its
+// pair with the alaeque nasi then folded a triangle by the nose wing, and in
+// the other order the side pairs folded 7709's again.
+void unfold_together(const std::vector<Together>& sets, const Mesh& mesh, const Topology& topo) {
+  // A set runs again only when another has eased one of its fields since
+  // it last ran (each field's version counts its easings).
   std::unordered_map<const MuscleField*, int> version;
-  std::vector<std::pair<int, int>> ran(pairs.size(), {-1, -1});
+  auto versions = [&](const Together& t) {
+    std::vector<int> out;
+    for (const MuscleField* f : t.fields) out.push_back(version[f]);
+    return out;
+  };
+  std::vector<std::vector<int>> ran(sets.size());
+  FoldTest test(mesh, topo);
   for (int pass = 0; pass < kPairPasses; ++pass) {
     bool eased = false;
-    for (size_t i = 0; i < pairs.size(); ++i) {
-      const Pair& p = pairs[i];
-      if (ran[i] == std::make_pair(version[p.a], version[p.b])) continue;
-      const std::vector<Vec3> a = p.a->displacement, b = p.b->displacement;
-      unfold_fields({p.a, p.b}, mesh, topo, kUnfoldRounds, p.held);
-      if (p.a->displacement != a) ++version[p.a], eased = true;
-      if (p.b->displacement != b) ++version[p.b], eased = true;
-      ran[i] = {version[p.a], version[p.b]};
+    for (size_t i = 0; i < sets.size(); ++i) {
+      const Together& t = sets[i];
+      if (ran[i] == versions(t)) continue;
+      if (test.folds(t)) {
+        std::vector<std::vector<Vec3>> before;
+        for (const MuscleField* f : t.fields) before.push_back(f->displacement);
+        unfold_fields(t.fields, t.contractions, mesh, topo, kUnfoldRounds, t.held);
+        for (size_t m = 0; m < t.fields.size(); ++m)
+          if (t.fields[m]->displacement != before[m]) ++version[t.fields[m]], eased = true;
+      }
+      ran[i] = versions(t);
     }
     if (!eased) break;
   }
 }
 
+// Each expression's controls that name a muscle, by the muscle's own name:
+// a name without a side stands for both sides; the jaw, the blinks and names
+// of no muscle drop out.
+std::vector<Preset> muscles_of(const std::vector<Preset>& expressions, const FaceMuscles& muscles) {
+  std::vector<std::string> names;
+  for (const LinearMuscle& m : muscles.linear) names.push_back(m.name);
+  for (const SphincterMuscle& m : muscles.sphincters) names.push_back(m.name);
+  std::vector<Preset> out;
+  for (const Preset& e : expressions) {
+    Preset p;
+    p.name = e.name;
+    auto add = [&](const std::string& name, double value) {
+      if (std::find(names.begin(), names.end(), name) == names.end() || value == 0) return;
+      for (auto& [n, v] : p.controls)
+        if (n == name) return void(v += value);
+      p.controls.emplace_back(name, value);
+    };
+    for (const auto& [control, value] : e.controls) {
+      add(control, value);
+      add(control + "_L", value);
+      add(control + "_R", value);
+    }
+    if (!p.controls.empty()) out.push_back(std::move(p));
+  }
+  return out;
+}
+
 }  // namespace
 
 MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                           const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror) {
+                           const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror,
+                           const std::vector<Preset>& expressions) {
   MuscleRig rig;
   rig.muscles = place_face_muscles(landmarks, frame);
   // The muscle's ends onto the skin: placed from landmarks alone they float
@@ -172,17 +285,20 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
     m.falloff_end *= scale;
   }
   if (mirror) mirror_right_from_left(rig.muscles.linear, *mirror);
-  rig.fields = muscle_fields(mesh, topo, skin, rig.muscles);
+  rig.together = muscles_of(expressions, rig.muscles);
+  rig.fields = muscle_fields(mesh, topo, skin, rig.muscles, rig.together);
   return rig;
 }
 
 std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                                       const FaceMuscles& muscles) {
+                                       const FaceMuscles& muscles, const std::vector<Preset>& together) {
   std::vector<MuscleField> fields;
   for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
   for (MuscleField& f : fields) unfold_field(f, mesh, topo, kUnfoldRounds);
-  unfold_pairs(fields, mesh, topo);
+  std::vector<Together> sets = pairs_together(fields);
+  for (Together& t : expressions_together(fields, together)) sets.push_back(std::move(t));
+  unfold_together(sets, mesh, topo);
   return fields;
 }
 

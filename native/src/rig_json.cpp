@@ -92,6 +92,14 @@ std::string rig_to_json(const FaceRig& rig) {
   for (const LinearMuscle& m : rig.muscles.muscles.linear) muscles.push_back(linear_json(m));
   for (const SphincterMuscle& m : rig.muscles.muscles.sphincters) muscles.push_back(sphincter_json(m));
   j["muscles"] = muscles;
+  // (arrays, in order: the unfolding goes set by set, muscle by muscle)
+  Json together = Json::array();
+  for (const Preset& p : rig.muscles.together) {
+    Json contracted = Json::array();
+    for (const auto& [name, value] : p.controls) contracted.push_back({name, value});
+    together.push_back({{"expression", p.name}, {"muscles", contracted}});
+  }
+  j["muscles_together"] = together;
   const JawRig& jaw = rig.jaw;
   j["jaw"] = {{"hinge_L", vec(jaw.hinge_L)}, {"hinge_R", vec(jaw.hinge_R)}, {"axis", vec(jaw.axis)},
               {"cut_normal", vec(jaw.cut_normal)}, {"vertices", jaw.vertices}, {"weights", jaw.weights}};
@@ -165,6 +173,13 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
         throw InputError("rig file: muscle type '" + type + "' is neither linear nor sphincter");
       }
     }
+    // (optional: rigs written before expressions were unfolded have none)
+    for (const Json& t : j.value("muscles_together", Json::array())) {
+      Preset p;
+      p.name = t.at("expression").get<std::string>();
+      for (const Json& c : t.at("muscles")) p.controls.emplace_back(c.at(0).get<std::string>(), c.at(1).get<double>());
+      rig.muscles.together.push_back(std::move(p));
+    }
     const Json& jaw = j.at("jaw");
     rig.jaw.hinge_L = vec(jaw.at("hinge_L"));
     rig.jaw.hinge_R = vec(jaw.at("hinge_R"));
@@ -192,7 +207,8 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
     throw InputError(std::string("rig file is incomplete: ") + e.what());
   }
   const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
-  rig.muscles.fields = muscle_fields(mesh, topo, skin_of_frame(mesh, topo, rig.frame), rig.muscles.muscles);
+  rig.muscles.fields =
+      muscle_fields(mesh, topo, skin_of_frame(mesh, topo, rig.frame), rig.muscles.muscles, rig.muscles.together);
   return rig;
 }
 

@@ -1,6 +1,7 @@
 #include "facerig/unfold_field.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace facerig {
@@ -12,11 +13,25 @@ namespace {
 // still folds a triangle lying steeply across it (inside the upper lip:
 // ICT 7009's levator labii superioris, when its cone was 20 degrees).
 constexpr double kDamping = 0.8;
+// With fields held the others give way alone, and a field held may already
+// turn a triangle nearly edge-on, so that the others must reach almost
+// nothing there. Damped by kDamping each round, a corner only fell to two
+// thirds of its neighbours' mean (those a ring further out are not eased),
+// and on ICT 7000 decimated to a third a smile kept folding a cheek triangle
+// on the zygomatic major's; so then the damping compounds round by round.
+double damping(int damped_round, bool any_held) {
+  return any_held ? std::pow(kDamping, damped_round + 1) : kDamping;
+}
 
 }  // namespace
 
 int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds,
                   size_t held) {
+  return unfold_fields(fields, std::vector<double>(fields.size(), 1.0), mesh, topo, rounds, held);
+}
+
+int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<double>& contractions, const Mesh& mesh,
+                  const Topology& topo, int rounds, size_t held) {
   // Displacements by representative (copies of one position share them),
   // in slots: slot[r] is r's place in reps, -1 off every field; own[m][s]
   // is field m's displacement there (zero where m does not reach: `reaches`).
@@ -40,7 +55,7 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, con
     }
   std::vector<Vec3> total(n, Vec3::Zero());  // the fields' sum
   for (size_t m = 0; m < k_fields; ++m)
-    for (size_t s = 0; s < n; ++s) total[s] += own[m][s];
+    for (size_t s = 0; s < n; ++s) total[s] += contractions[m] * own[m][s];
   std::vector<int> reached;  // triangles with a corner in a field, each once
   std::vector<char> listed(static_cast<size_t>(mesh.triangles.rows()), 0);
   for (int r : reps)
@@ -84,7 +99,7 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, con
   std::vector<int> next_slot;  // the eased slots, and their new values k_fields at a time
   std::vector<Vec3> next_value, sum(k_fields);
   for (int round = 0; round < 2 * rounds && !folds.empty(); ++round) {
-    const double damp = round >= rounds ? kDamping : 1.0;
+    const double damp = round >= rounds ? damping(round - rounds, held > 0) : 1.0;
     next_slot.clear();
     next_value.clear();
     std::fill(eased.begin(), eased.end(), 0);
@@ -116,7 +131,7 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, con
     for (size_t i = 0; i < next_slot.size(); ++i) {
       const size_t s = static_cast<size_t>(next_slot[i]);
       total[s] = Vec3::Zero();
-      for (size_t m = 0; m < k_fields; ++m) total[s] += own[m][s] = next_value[i * k_fields + m];
+      for (size_t m = 0; m < k_fields; ++m) total[s] += contractions[m] * (own[m][s] = next_value[i * k_fields + m]);
     }
     folds = folded();
     if (folds.size() < fewest) {

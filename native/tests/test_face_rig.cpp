@@ -91,6 +91,42 @@ TEST(FaceRig, SeparatePartsOnTheSkinFollowIt) {
   EXPECT_TRUE((x.row(lash) - b.mesh.vertices.row(lash)).isApprox(x.row(anchor) - b.mesh.vertices.row(anchor)));
 }
 
+// An expression whose muscles fold the ball's skin together though none
+// does alone (two of them at full strength, the zygomatic major at twice).
+const char* kGrin = R"({"presets": {"grin": {"zygomatic_major": 2, "orbicularis_oculi": 1, "buccinator": 1,
+    "jaw": 10, "blink": 1}}})";
+
+Pose muscles_only(const FaceRig& rig, const Preset& p) {
+  Pose pose = preset_pose(rig, p);
+  pose.jaw = pose.blink_L = pose.blink_R = 0;
+  return pose;
+}
+
+TEST(FaceRig, MusclesAreMadeToPoseTheExpressionsGivenWithoutFolds) {
+  const Ball b = ball();
+  const FaceRig plain = build_face_rig(b.mesh, b.l, b.f);
+  RigOptions o;
+  o.expressions = parse_presets(kGrin);
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f, o);
+  // The expression's muscles by their own names; the jaw and the lids are not muscles.
+  ASSERT_EQ(rig.muscles.together.size(), 1u);
+  std::map<std::string, double> together(rig.muscles.together[0].controls.begin(), rig.muscles.together[0].controls.end());
+  EXPECT_EQ(together, (std::map<std::string, double>{{"zygomatic_major_L", 2}, {"zygomatic_major_R", 2},
+                                                     {"orbicularis_oculi_L", 1}, {"orbicularis_oculi_R", 1},
+                                                     {"buccinator_L", 1}, {"buccinator_R", 1}}));
+  const Preset& grin = o.expressions[0];
+  ASSERT_GT(turned_over_count(b.mesh, evaluate(plain, b.mesh.vertices, muscles_only(plain, grin))), 0);
+  EXPECT_EQ(turned_over_count(b.mesh, evaluate(rig, b.mesh.vertices, muscles_only(rig, grin))), 0);
+  // The muscle it contracts most stays as it was; the others gave way.
+  auto field = [](const FaceRig& r, const char* name) { return r.muscles.fields[static_cast<size_t>(r.muscle_index(name))]; };
+  EXPECT_EQ(field(rig, "zygomatic_major_L").displacement, field(plain, "zygomatic_major_L").displacement);
+  EXPECT_EQ(field(rig, "zygomatic_major_R").displacement, field(plain, "zygomatic_major_R").displacement);
+  bool eased = false;
+  for (const char* name : {"orbicularis_oculi_L", "orbicularis_oculi_R", "buccinator_L", "buccinator_R"})
+    eased |= field(rig, name).displacement != field(plain, name).displacement;
+  EXPECT_TRUE(eased);
+}
+
 TEST(Presets, ParseAndControlsByName) {
   const Ball b = ball();
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
@@ -148,6 +184,26 @@ TEST(RigJson, RoundTripPosesTheSame) {
   EXPECT_EQ(before.eyelids.left.slide, std::vector<double>(rig.eyelids.left.vertices.size(), 0.0));
   EXPECT_THROW(rig_from_json("{}", b.mesh), InputError);
   EXPECT_THROW(rig_from_json("{", b.mesh), InputError);
+}
+
+TEST(RigJson, ARigMadeForExpressionsReadsBackWithTheSameFields) {
+  const Ball b = ball();
+  RigOptions o;
+  o.expressions = parse_presets(kGrin);
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f, o);
+  const FaceRig back = rig_from_json(rig_to_json(rig), b.mesh);
+  ASSERT_EQ(back.muscles.together.size(), 1u);
+  EXPECT_EQ(back.muscles.together[0].name, "grin");
+  EXPECT_EQ(back.muscles.together[0].controls, rig.muscles.together[0].controls);
+  ASSERT_EQ(back.muscles.fields.size(), rig.muscles.fields.size());
+  for (size_t m = 0; m < rig.muscles.fields.size(); ++m)
+    EXPECT_EQ(back.muscles.fields[m].displacement, rig.muscles.fields[m].displacement) << rig.muscles.fields[m].name;
+  // A rig written before expressions were unfolded together reads with none.
+  auto old = nlohmann::json::parse(rig_to_json(rig));
+  old.erase("muscles_together");
+  EXPECT_TRUE(rig_from_json(old.dump(), b.mesh).muscles.together.empty());
+  old["muscles_together"] = {{{"expression", "grin"}, {"muscles", {"zygomatic_major_L"}}}};
+  EXPECT_THROW(rig_from_json(old.dump(), b.mesh), InputError);
 }
 
 TEST(ObjWriter, ReplacesPositionsKeepsTheRest) {

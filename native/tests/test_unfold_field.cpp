@@ -11,11 +11,13 @@ namespace facerig {
 namespace {
 using namespace testing;
 
-// The triangles of `mesh` that rest + the fields' sum turns over.
-int folds(const Mesh& mesh, const std::vector<const MuscleField*>& fields) {
+// The triangles of `mesh` that rest + the fields' sum turns over, each
+// field times its contraction (1 when none are given).
+int folds(const Mesh& mesh, const std::vector<const MuscleField*>& fields, const std::vector<double>& contractions = {}) {
   Points x = mesh.vertices;
-  for (const MuscleField* f : fields)
-    for (size_t i = 0; i < f->vertices.size(); ++i) x.row(f->vertices[i]) += f->displacement[i].transpose();
+  for (size_t m = 0; m < fields.size(); ++m)
+    for (size_t i = 0; i < fields[m]->vertices.size(); ++i)
+      x.row(fields[m]->vertices[i]) += (contractions.empty() ? 1.0 : contractions[m]) * fields[m]->displacement[i].transpose();
   return turned_over_count(mesh, x);
 }
 
@@ -119,6 +121,47 @@ TEST(UnfoldField, EasesOnlyTheFieldsNotHeld) {
   EXPECT_EQ(folds(grid, {&a, &b}), 0);
   EXPECT_EQ(a.displacement, a_before.displacement);
   EXPECT_NE(b.displacement, b_before.displacement);
+}
+
+TEST(UnfoldField, WeighsEachFieldByItsContraction) {
+  // As above: with the second at a quarter the pair compresses x by 0.875
+  // and folds nothing, so nothing changes; at a half, by 1.05, and the
+  // second gives way until that sum folds nothing.
+  const Mesh grid = flat_grid(21, 1.0);
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField a = field_on(grid, 0.5, [](const Vec3& p) { return Vec3(-0.7 * p.x(), 0, 0); });
+  MuscleField b = field_on(grid, 0.6, [](const Vec3& p) { return Vec3(-0.7 * p.x(), 0, 0); });
+  const MuscleField a_before = a, b_before = b;
+  ASSERT_EQ(folds(grid, {&a, &b}, {1.0, 0.25}), 0);
+  EXPECT_EQ(unfold_fields({&a, &b}, {1.0, 0.25}, grid, topo, 30, 1), 0);
+  EXPECT_EQ(b.displacement, b_before.displacement);
+  ASSERT_GT(folds(grid, {&a, &b}, {1.0, 0.5}), 20);
+  EXPECT_EQ(unfold_fields({&a, &b}, {1.0, 0.5}, grid, topo, 30, 1), 0);
+  EXPECT_EQ(folds(grid, {&a, &b}, {1.0, 0.5}), 0);
+  EXPECT_EQ(a.displacement, a_before.displacement);
+  EXPECT_NE(b.displacement, b_before.displacement);
+  // (eased for the half, not for full strength: the pair at 1 + 1 still folds)
+  EXPECT_GT(folds(grid, {&a, &b}), 0);
+}
+
+TEST(UnfoldField, BesideAHeldFieldThatNearlyFoldsTheOthersGiveWayToNothing) {
+  // The held field pulls one vertex 0.99 of an edge towards its neighbour
+  // (no fold alone); the other squeezes x by 0.3 all round, and their sum
+  // folds the triangles between them. There the other must almost vanish,
+  // although the skin a ring further out keeps all of it (damped by a
+  // constant factor, it kept 2 of them folded).
+  const Mesh grid = flat_grid(41, 1.0);  // edges 0.05
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField a = field_on(grid, 0.26, [](const Vec3& p) {
+    return (p - Vec3(0.2, 0, 0)).norm() < 1e-9 ? Vec3(0.99 * 0.05, 0, 0) : Vec3::Zero();
+  });
+  MuscleField b = field_on(grid, 0.9, [](const Vec3& p) { return Vec3(-0.3 * p.x(), 0, 0); });
+  ASSERT_EQ(folds(grid, a), 0);
+  ASSERT_GT(folds(grid, {&a, &b}), 0);
+  const MuscleField a_before = a;
+  EXPECT_EQ(unfold_fields({&a, &b}, grid, topo, 30, 1), 0);
+  EXPECT_EQ(folds(grid, {&a, &b}), 0);
+  EXPECT_EQ(a.displacement, a_before.displacement);
 }
 
 TEST(UnfoldField, NeverLeavesMoreFoldsThanItFound) {

@@ -29,6 +29,11 @@ struct RigOptions {
   // A part follows the skin when every vertex of it lies within this many
   // median skin edges of the skin (lashes touch it; teeth and eyeballs do not).
   double follow_edges = 2.0;
+  // The expressions (a presets table) the muscles are made to pose without
+  // turning a triangle over, each one's muscles together (muscle_fields);
+  // the rig keeps them (MuscleRig::together) and its file too. Empty: each
+  // muscle on its own, the named pairs and the mirror partners only.
+  std::vector<Preset> expressions;
 };
 
 struct FaceRig {

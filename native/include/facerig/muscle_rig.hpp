@@ -4,28 +4,40 @@
 
 #include "facerig/face_muscles.hpp"
 #include "facerig/mirror_landmarks.hpp"
+#include "facerig/preset.hpp"
 
 namespace facerig {
 
 struct MuscleRig {
   FaceMuscles muscles;
   std::vector<MuscleField> fields;  // the linear muscles', then the sphincters', in FaceMuscles' order
+  // The muscles each expression contracts, by their own names (sided), that
+  // the fields were unfolded for together (muscle_fields).
+  std::vector<Preset> together;
 };
 
 // Places the muscles (place_face_muscles) and works out their fields over
 // the skin vertices (`skin`: the head's largest part; teeth, eyeballs and
 // other parts do not follow the muscles). With `mirror` (a skin that is its
 // own mirror image across it) every right muscle is the mirror image of its
-// left partner, ends and all. Throws InputError as place_face_muscles does.
+// left partner, ends and all. `expressions` (a presets table: any controls)
+// are the ones the fields must pose without folds; their controls that name
+// muscles become `together` (a name without a side for both sides).
+// Throws InputError as place_face_muscles does.
 MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                           const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror = nullptr);
+                           const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror = nullptr,
+                           const std::vector<Preset>& expressions = {});
 
 // The fields of muscles already placed (read back from a rig file, edited by
 // hand) over the skin vertices, in FaceMuscles' order, each unfolded
 // (unfold_field): at full contraction no muscle on its own turns a triangle
 // over; nor do muscles side by side that pull one way (the two levator
-// labii of a side; zygomatic major and risorius) together (unfold_fields).
+// labii of a side; zygomatic major and risorius) together, nor mirror
+// partners whose fields meet, nor each set of muscles in `together` (sided
+// names and contractions, as MuscleRig::together) contracted as it says:
+// there the muscles it contracts most stay, the others give way
+// (unfold_fields). The jaw and the lids are not part of this.
 std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                                       const FaceMuscles& muscles);
+                                       const FaceMuscles& muscles, const std::vector<Preset>& together = {});
 
 }  // namespace facerig

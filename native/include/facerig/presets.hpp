@@ -6,17 +6,9 @@
 #include <vector>
 
 #include "facerig/face_rig.hpp"
+#include "facerig/preset.hpp"
 
 namespace facerig {
-
-// A control is a muscle's name (zygomatic_major_L), a muscle's name without
-// its side for both sides (zygomatic_major), "jaw" (degrees, positive opens),
-// "blink" (both eyes, 0-1), "blink_L" or "blink_R".
-struct Preset {
-  std::string name;
-  std::string about;  // what it is for, one line (optional in the file)
-  std::vector<std::pair<std::string, double>> controls;
-};
 
 // {"presets": {"smile": {"about": "...", "zygomatic_major": 1.0, ...}, ...}}
 // in the file's order. Throws InputError on text that is not such a table.

@@ -32,7 +32,8 @@ int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int
 // The same for muscles contracting together: where their summed fields
 // would turn a triangle over, each is eased there as above, on its own
 // vertices (none spreads, and easing being linear, their sum is eased
-// alike), except the first `held`, which stay as they are.
+// alike), except the first `held`, which stay as they are (then the others
+// are damped harder round by round, to nothing where they must).
 // Returns how many triangles the sum still turns over: the fewest of any
 // round, whose fields it keeps.
 //
@@ -44,5 +45,8 @@ int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int
 // where they must, leaves no fold of the pair's.
 int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds,
                   size_t held = 0);
+// The same for the fields contracted by `contractions` (one each) together.
+int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<double>& contractions, const Mesh& mesh,
+                  const Topology& topo, int rounds, size_t held = 0);
 
 }  // namespace facerig

@@ -1,0 +1,19 @@
+#pragma once
+// One expression as data: a named set of controls (presets.hpp reads a
+// table of them; the rig is built to pose them without folds).
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace facerig {
+
+// A control is a muscle's name (zygomatic_major_L), a muscle's name without
+// its side for both sides (zygomatic_major), "jaw" (degrees, positive opens),
+// "blink" (both eyes, 0-1), "blink_L" or "blink_R".
+struct Preset {
+  std::string name;
+  std::string about;  // what it is for, one line (optional in the file)
+  std::vector<std::pair<std::string, double>> controls;
+};
+
+}  // namespace facerig
