@@ -37,10 +37,12 @@ def check_blink_during_known(test, head, r):
     test.assertLessEqual(folds.get("disgust", 0), DISGUST_WITH_BLINK_FOLDS[head.name], r.detail)
 
 
-def check_head(test, path, symmetric=False, jitter=0.0, seed=1, with_blink=True):
-    """Every check passes (with_blink: a blink on top of each expression too)."""
+def check_head(test, path, symmetric=False, jitter=0.0, seed=1, with_blink=True, with_arkit=True):
+    """Every check passes (with_blink: a blink on top of each expression too;
+    with_arkit: every ARKit shape the add-on keys, eyeWide and eyeSquint's
+    partial blink among them, folds nothing)."""
     head = rig_checks.Head(path, jitter=jitter, seed=seed)
-    for r in rig_checks.run_checks(head, symmetric, with_blink):
+    for r in rig_checks.run_checks(head, symmetric, with_blink, with_arkit):
         with test.subTest(head=head.name, check=r.check):
             known = KNOWN_SHORTFALLS.get((head.name, r.check))
             if r.check == "blink_during" and head.name in DISGUST_WITH_BLINK_FOLDS:

@@ -20,6 +20,8 @@ inter-ocular distance (IOD, outer eye corners):
   no_flip      no skin triangle turns over in any preset
   blink_during (only with --with-blink) every expression with a full blink
                on top still closes the lids (<= 1 % IOD) and folds nothing
+  arkit_no_flip (only with --with-arkit) no skin triangle turns over in any
+               of native/data/arkit.json's shapes (the add-on's ARKit keys)
   symmetry     (only with --symmetric, for a mirror-symmetric head such as
                ICT's neutral) symmetric presets move mirror vertices alike
                (<= 1 % IOD; vertices without a mirror vertex within 0.5 %
@@ -309,6 +311,24 @@ def check_no_flip(h):
                   if flips else "none")
 
 
+ARKIT = os.path.join(REPO, "native", "data", "arkit.json")
+
+
+def check_arkit_no_flip(h):
+    """(--with-arkit, not one of the issue's checks) No skin triangle turns
+    over in any ARKit shape (eyeWide opens the lids wider than modelled)."""
+    with open(ARKIT) as f:
+        shapes = {p["name"]: p["controls"] for p in native().parse_presets(f.read())}
+    flips = {}
+    for name, controls in shapes.items():
+        count, proper = turned_over(h, h.rig.evaluate(h.rest, controls=controls))
+        if count:
+            flips[name] = (count, proper)
+    return Result("arkit_no_flip", not flips, sum(c for c, _ in flips.values()),
+                  "flipped: " + ", ".join("%s %d (%d on the skin proper)" % (k, c, p) for k, (c, p) in flips.items())
+                  if flips else "none")
+
+
 EXPRESSIONS = ("smile", "surprise", "anger", "fear", "sadness", "disgust", "confusion")
 
 
@@ -376,9 +396,10 @@ CHECKS = (check_smile, check_mouth_open, check_surprise, check_anger, check_disg
           check_no_flip)
 
 
-def run_checks(head, symmetric=False, with_blink=False):
+def run_checks(head, symmetric=False, with_blink=False, with_arkit=False):
     """Every check on one head: a list of Result."""
-    extra = ((check_symmetry,) if symmetric else ()) + ((check_blink_during,) if with_blink else ())
+    extra = (((check_symmetry,) if symmetric else ()) + ((check_blink_during,) if with_blink else ()) +
+             ((check_arkit_no_flip,) if with_arkit else ()))
     return [c(head) for c in CHECKS + extra]
 
 
@@ -414,6 +435,8 @@ def main(argv=None):
     ap.add_argument("--symmetric", action="store_true", help="also check mirror symmetry (symmetric heads only)")
     ap.add_argument("--with-blink", action="store_true",
                     help="also pose every expression with a full blink on top (not one of the issue's checks)")
+    ap.add_argument("--with-arkit", action="store_true",
+                    help="also pose every ARKit shape of native/data/arkit.json (not one of the issue's checks)")
     ap.add_argument("--json", help="write the results here")
     ap.add_argument("--jitter", type=float, default=0.0,
                     help="first move every vertex by Gaussian noise of this share of the head's size "
@@ -434,7 +457,7 @@ def main(argv=None):
     for path in paths:
         try:
             head = Head(path, args.presets, args.jitter, args.seed)
-            name, results = head.name, run_checks(head, args.symmetric, args.with_blink)
+            name, results = head.name, run_checks(head, args.symmetric, args.with_blink, args.with_arkit)
         except native().InputError as e:
             # a head the rig refuses is a failure of its own; the others still run
             name, results = os.path.basename(path), [Result("build", False, 0, "no rig: %s" % e)]

@@ -295,6 +295,12 @@ py::dict eyelid_of(const Eyelid& e) {
   out["turn"] = double_array(e.turn);
   out["stretch"] = double_array(e.stretch);
   out["slide"] = double_array(e.slide);
+  out["widen_turn"] = double_array(e.widen_turn);
+  out["path_vertices"] = int_array(e.path_vertices);
+  py::array_t<double> path({static_cast<py::ssize_t>(e.path_vertices.size()), py::ssize_t{kPathKnots}, py::ssize_t{3}});
+  for (size_t i = 0; i < e.path_offsets.size(); ++i)
+    for (int c = 0; c < 3; ++c) path.mutable_data()[3 * i + c] = e.path_offsets[i][c];
+  out["path_offsets"] = path;
   out["hold_vertices"] = int_array(e.hold_vertices);
   out["hold"] = double_array(e.hold);
   out["upper_rim"] = int_array(e.upper_rim);
@@ -394,7 +400,8 @@ PYBIND11_MODULE(facerig_native, m) {
            py::arg("side"),
            "One eye ('L' or 'R'): {'centre', 'axis', 'radius', 'centre_from', 'vertices', 'turn' (radians at a\n"
            "full blink), 'stretch' (relative change of the distance from the axis), 'slide' (along the axis),\n"
-           "'hold_vertices', 'hold' (the share of the muscles' pull a full blink holds back there),\n"
+           "'widen_turn' (radians per unit of a blink below 0), 'path_vertices', 'path_offsets' (V, 3, 3: each\n"
+           "one's offsets at a blink of 1/4, 1/2, 3/4), 'hold_vertices', 'hold' (the share of the muscles' pull a full blink holds back there),\n"
            "'upper_rim', 'lower_rim', 'eyeball_parts', 'note'}.")
       .def_property_readonly("followers", [](const FaceRig& r) {
         py::dict d;

@@ -764,6 +764,25 @@ void adopt_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const Poi
   values.store(lid, topo, [](int) { return -1.0; });
 }
 
+// The skin a lid's blink may be mended on: every skin corner of the lid's
+// triangles (by representative), and every triangle those corners have
+// (moving skin beyond the lid must not turn its other triangles over).
+std::pair<std::vector<char>, std::vector<Eigen::Vector3i>> mendable(const Eyelid& lid, const Mesh& mesh,
+                                                                     const Topology& topo, const std::vector<char>& skin) {
+  std::vector<char> movable(static_cast<size_t>(topo.vertex_count()), 0);
+  for (Eigen::Index t : lid_triangles(lid, mesh)) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    for (int k = 0; k < 3; ++k) movable[c[k]] = skin[c[k]];
+  }
+  std::vector<Eigen::Vector3i> tris;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    if (c[0] != c[1] && c[1] != c[2] && c[0] != c[2] && (movable[c[0]] || movable[c[1]] || movable[c[2]]))
+      tris.push_back(c);
+  }
+  return {std::move(movable), std::move(tris)};
+}
+
 // What still turns over after `untangle`, mended in the closed lid by
 // moving corners the least that turns each such triangle back
 // (`untangle_triangles`): every skin corner of the lid's triangles, the
@@ -785,18 +804,7 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
   Points x = mesh.vertices;
   blink(x, lid, 1.0);
   const Points before = x;
-  std::vector<char> movable(static_cast<size_t>(topo.vertex_count()), 0);
-  for (Eigen::Index t : lid_triangles(lid, mesh)) {
-    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
-    for (int k = 0; k < 3; ++k) movable[c[k]] = skin[c[k]];
-  }
-  // (and every triangle those corners have: moving skin beyond the lid must not turn its other triangles over)
-  std::vector<Eigen::Vector3i> tris;
-  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
-    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
-    if (c[0] != c[1] && c[1] != c[2] && c[0] != c[2] && (movable[c[0]] || movable[c[1]] || movable[c[2]]))
-      tris.push_back(c);
-  }
+  const auto [movable, tris] = mendable(lid, mesh, topo, skin);
   std::unordered_map<int, double> room = rim_room(lid, before);
   auto constrain = [&](int v, const Vec3& p) {
     const Vec3 d0 = mesh.vertices.row(v).transpose() - lid.centre;
@@ -1089,6 +1097,113 @@ std::vector<char> lid_surface(const Mesh& mesh, const std::vector<char>& skin) {
 
 }  // namespace
 
+// Eyelid::widen_turn: the full blink's turns, made to turn as one piece
+// where opening the eye by `widest` (a blink of -widest, turns alone) would
+// turn a triangle over: its corners off the rims take the mean turn of its
+// rim corners, a triangle with none the mean of its corners (skin off the
+// lid stays, and counts as 0); a vertex in several such triangles the mean
+// of what they ask. Again, until none turns over or unfold_rounds run out;
+// then as many rounds more with the rims evened out too (the rims need not
+// meet anything when the eye opens, and at the corners, where the turns ease
+// in, two rim vertices an edge apart can turn 2 and 72 degrees: ICT 7011).
+// The round with the fewest folds is kept.
+// Why: the turns fall from the rim to the lid's margin behind it (ICT 7000:
+// 36 degrees on the upper rim, 22-29 on the margin a hundredth of the
+// eyeball's radius inside it), which closing takes in its stride; opening
+// the other way, the rim swung past the margin, and ARKit's eyeWide (a
+// blink of -0.25) turned 12-15 triangles of the upper lid's margin over on
+// ICT 7000-7002. Stretch and slide played no part (without them, 11-16).
+void widen(Eyelid& lid, const Mesh& mesh, const Topology& topo, const EyelidOptions& o) {
+  std::vector<double> turn(static_cast<size_t>(topo.vertex_count()), 0.0);  // by representative
+  std::vector<char> on_lid(static_cast<size_t>(topo.vertex_count()), 0);
+  for (size_t i = 0; i < lid.vertices.size(); ++i) {
+    turn[topo.representative[lid.vertices[i]]] = lid.turn[i];
+    on_lid[topo.representative[lid.vertices[i]]] = 1;
+  }
+  std::unordered_set<int> rim;
+  for (const auto* r : {&lid.upper_rim, &lid.lower_rim})
+    for (int v : *r) rim.insert(topo.representative[v]);
+  const std::vector<Eigen::Index> near = lid_triangles(lid, mesh);
+  auto folds = [&] {
+    Points x = mesh.vertices;
+    for (int v : lid.vertices) {
+      const Vec3 d = mesh.vertices.row(v).transpose() - lid.centre;
+      x.row(v) = (lid.centre + Eigen::AngleAxisd(-o.widest * turn[topo.representative[v]], lid.axis) * d).transpose();
+    }
+    std::vector<Eigen::Index> out;
+    for (Eigen::Index t : near)
+      if (turned_over(mesh, x, t)) out.push_back(t);
+    return out;
+  };
+  std::vector<Eigen::Index> folded = folds();
+  size_t fewest = folded.size();
+  std::vector<double> best = turn;
+  for (int round = 0; round < 2 * o.unfold_rounds && !folded.empty(); ++round) {
+    const bool anchored = round < o.unfold_rounds;
+    std::unordered_map<int, std::pair<double, int>> asks;  // representative: (sum, count)
+    for (Eigen::Index t : folded) {
+      int r[3], on_rim = 0;
+      for (int k = 0; k < 3; ++k) {
+        r[k] = topo.representative[mesh.triangles(t, k)];
+        on_rim += anchored && rim.count(r[k]) ? 1 : 0;
+      }
+      double shared = 0;
+      for (int k : r)
+        if (!on_rim || rim.count(k)) shared += turn[k];
+      shared /= on_rim ? on_rim : 3;
+      for (int k : r)
+        if (on_lid[k] && (!on_rim || !rim.count(k))) {
+          auto& a = asks[k];
+          a.first += shared;
+          ++a.second;
+        }
+    }
+    for (const auto& [r, a] : asks) turn[r] = a.first / a.second;
+    folded = folds();
+    if (folded.size() < fewest) fewest = folded.size(), best = turn;
+  }
+  lid.widen_turn.clear();
+  for (int v : lid.vertices) lid.widen_turn.push_back(best[topo.representative[v]]);
+}
+
+// Eyelid::path_vertices and path_offsets: at each knot (a blink of 1/4,
+// 1/2, 3/4) what still turns over is mended (untangle_triangles on the lid's
+// skin and the ring round it, nothing nearer the centre than the closed lid
+// may go), and the vertices moved keep the offsets.
+// Why: the full blink folds nothing, but each vertex turns, stretches and
+// slides along its own way there, and the slides and stretches that mend
+// the closed lid (up to a fifth of the eyeball's radius) took some across
+// their neighbours' ways: mid-blink, 1-6 triangles of the upper lid turned
+// over on 11 of 23 heads (ICT 7000-7011 and 7100-7107, MakeHuman), and on 14
+// of 192 ICT heads in ARKit's eyeSquint (a blink of 0.2).
+void mend_path(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+               const EyelidOptions& o) {
+  lid.path_vertices.clear();
+  lid.path_offsets.clear();
+  if (o.mend_rounds <= 0 || lid.vertices.empty()) return;
+  const auto [movable, tris] = mendable(lid, mesh, topo, skin);
+  const double limit = std::min(lid_limit(lid, o), (1 + kMendClearance) * lid.radius);
+  auto constrain = [&](int v, const Vec3& p) {
+    const double least = std::min((mesh.vertices.row(v).transpose() - lid.centre).norm(), limit);
+    return Vec3(lid.centre + kept_out(lid, p - lid.centre, least));
+  };
+  std::vector<Points> moved;  // per knot, by representative
+  for (int k = 1; k <= kPathKnots; ++k) {
+    Points x = mesh.vertices;
+    blink(x, lid, double(k) / (kPathKnots + 1));
+    const Points before = x;
+    if (std::any_of(tris.begin(), tris.end(), [&](const Eigen::Vector3i& t) { return faces_back(mesh.vertices, x, t); }))
+      untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
+    moved.push_back(x - before);
+  }
+  for (int v = 0; v < topo.vertex_count(); ++v) {
+    const int r = topo.representative[v];
+    if (std::none_of(moved.begin(), moved.end(), [&](const Points& d) { return d.row(r).squaredNorm() > 0; })) continue;
+    lid.path_vertices.push_back(v);
+    for (const Points& d : moved) lid.path_offsets.push_back(d.row(r).transpose());
+  }
+}
+
 EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& l,
                         const HeadFrame& f, const EyelidOptions& o, const ExactMirror* mirror, const Points* finding) {
   const Points& found_at = finding ? *finding : mesh.vertices;
@@ -1112,7 +1227,11 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
     rig.right = build_eyelid(mesh, topo, skin, lid_skin, parts, l[Landmark::eye_inner_R].position,
                              l[Landmark::eye_outer_R].position, f, o, most_gap, found_at);
   }
-  for (Eyelid* lid : {&rig.left, &rig.right}) hold_back(*lid, mesh, topo, skin, f, o);
+  for (Eyelid* lid : {&rig.left, &rig.right}) {
+    hold_back(*lid, mesh, topo, skin, f, o);
+    widen(*lid, mesh, topo, o);
+    mend_path(*lid, mesh, topo, skin, o);
+  }
   return rig;
 }
 
@@ -1120,13 +1239,32 @@ namespace {
 
 // Lid vertex i (lid.vertices[i]) of x blinked by `amount`.
 void blink_vertex(Points& x, const Eyelid& lid, size_t i, double amount) {
-  const Eigen::AngleAxisd turn(amount * lid.turn[i], lid.axis);
   const int v = lid.vertices[i];
   const Vec3 d = x.row(v).transpose() - lid.centre;
+  if (amount < 0) {
+    const double turn = lid.widen_turn.empty() ? lid.turn[i] : lid.widen_turn[i];
+    x.row(v) = (lid.centre + Eigen::AngleAxisd(amount * turn, lid.axis) * d).transpose();
+    return;
+  }
+  const Eigen::AngleAxisd turn(amount * lid.turn[i], lid.axis);
   const double along = d.dot(lid.axis);
   x.row(v) = (lid.centre + (along + amount * lid.slide[i]) * lid.axis +
               (1 + amount * lid.stretch[i]) * (turn * (d - along * lid.axis)))
                  .transpose();
+}
+
+// The path offsets at `amount` (linear between the knots, none at 0 and 1
+// and beyond) added to x.
+void add_path(Points& x, const Eyelid& lid, double amount) {
+  if (!(amount > 0 && amount < 1) || lid.path_vertices.empty()) return;
+  const double at = amount * (kPathKnots + 1);
+  const int k = std::min(static_cast<int>(at), kPathKnots);  // between knots k and k + 1 (0 and kPathKnots + 1: none)
+  const double t = at - k;
+  for (size_t i = 0; i < lid.path_vertices.size(); ++i) {
+    const Vec3* knots = &lid.path_offsets[i * kPathKnots];
+    const Vec3 from = k >= 1 ? knots[k - 1] : Vec3::Zero(), to = k < kPathKnots ? knots[k] : Vec3::Zero();
+    x.row(lid.path_vertices[i]) += ((1 - t) * from + t * to).transpose();
+  }
 }
 
 }  // namespace
@@ -1134,6 +1272,7 @@ void blink_vertex(Points& x, const Eyelid& lid, size_t i, double amount) {
 void blink(Points& x, const Eyelid& lid, double amount) {
   if (amount == 0) return;
   for (size_t i = 0; i < lid.vertices.size(); ++i) blink_vertex(x, lid, i, amount);
+  add_path(x, lid, amount);
 }
 
 void blink_over(Points& x, const Points& rest, const Eyelid& lid, double amount) {
@@ -1149,6 +1288,7 @@ void blink_over(Points& x, const Points& rest, const Eyelid& lid, double amount)
     blink_vertex(x, lid, i, amount);
     x.row(v) += pull;
   }
+  add_path(x, lid, amount);
 }
 
 double eyelid_gap(const Points& x, const Eyelid& lid) {

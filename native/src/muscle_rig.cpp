@@ -154,39 +154,63 @@ std::vector<Together> expressions_together(std::vector<MuscleField>& fields, con
 // Whether muscles contracted together turn any triangle they reach over:
 // the quick test before unfold_fields, which sets up for mending and costs
 // several times as much (most sets fold nothing; testing every expression
-// in unfold_fields alone put 1.4 ms on the scan's rig).
+// in unfold_fields alone put 1.4 ms on the scan's rig). Each field's
+// triangles are listed once: easing changes a field's displacements, never
+// the vertices it reaches.
 class FoldTest {
  public:
-  FoldTest(const Mesh& mesh, const Topology& topo)
-      : mesh_(mesh), topo_(topo), x_(mesh.vertices), seen_(static_cast<size_t>(mesh.triangles.rows()), 0) {}
+  FoldTest(const Mesh& mesh, const Topology& topo, const std::vector<MuscleField>& fields)
+      : mesh_(mesh), x_(mesh.vertices), seen_(static_cast<size_t>(mesh.triangles.rows()), 0),
+        rest_normal_(static_cast<size_t>(mesh.triangles.rows())) {
+    for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) rest_normal_[static_cast<size_t>(t)] = normal(mesh.vertices, t);
+    for (const MuscleField& f : fields) {
+      std::vector<int>& list = triangles_[&f];
+      ++stamp_;
+      for (int v : f.vertices) {
+        const int r = topo.representative[v];
+        for (int k = topo.face_offsets[r]; k < topo.face_offsets[r + 1]; ++k)
+          if (seen_[topo.faces[k]] != stamp_) {
+            seen_[topo.faces[k]] = stamp_;
+            list.push_back(topo.faces[k]);
+          }
+      }
+    }
+  }
 
   bool folds(const Together& t) {
     ++stamp_;
     reached_.clear();
     for (size_t m = 0; m < t.fields.size(); ++m) {
       const MuscleField& f = *t.fields[m];
-      for (size_t i = 0; i < f.vertices.size(); ++i) {
-        const int v = f.vertices[i];
-        x_.row(v) += t.contractions[m] * f.displacement[i].transpose();
-        const int r = topo_.representative[v];
-        for (int k = topo_.face_offsets[r]; k < topo_.face_offsets[r + 1]; ++k)
-          if (seen_[topo_.faces[k]] != stamp_) {
-            seen_[topo_.faces[k]] = stamp_;
-            reached_.push_back(topo_.faces[k]);
-          }
-      }
+      for (size_t i = 0; i < f.vertices.size(); ++i)
+        x_.row(f.vertices[i]) += t.contractions[m] * f.displacement[i].transpose();
+      for (int tri : triangles_.at(&f))
+        if (seen_[tri] != stamp_) {
+          seen_[tri] = stamp_;
+          reached_.push_back(tri);
+        }
     }
-    const bool any = std::any_of(reached_.begin(), reached_.end(), [&](int tri) { return turned_over(mesh_, x_, tri); });
+    // (as turned_over, with the rest normals worked out once)
+    const bool any = std::any_of(reached_.begin(), reached_.end(), [&](int tri) {
+      const Vec3& before = rest_normal_[static_cast<size_t>(tri)];
+      return before.squaredNorm() > 0 && before.dot(normal(x_, tri)) <= 0;
+    });
     for (const MuscleField* f : t.fields)
       for (int v : f->vertices) x_.row(v) = mesh_.vertices.row(v);
     return any;
   }
 
  private:
+  Vec3 normal(const Points& x, Eigen::Index t) const {
+    const Vec3 a = x.row(mesh_.triangles(t, 0)).transpose();
+    return (x.row(mesh_.triangles(t, 1)).transpose() - a).cross(x.row(mesh_.triangles(t, 2)).transpose() - a);
+  }
+
   const Mesh& mesh_;
-  const Topology& topo_;
   Points x_;
   std::vector<unsigned> seen_;
+  std::vector<Vec3> rest_normal_;
+  std::unordered_map<const MuscleField*, std::vector<int>> triangles_;
   unsigned stamp_ = 0;
   std::vector<int> reached_;
 };
@@ -196,7 +220,8 @@ class FoldTest {
 // pass did not do: the mirror pairs eased ICT 7810's left levator and its
 // pair with the alaeque nasi then folded a triangle by the nose wing, and in
 // the other order the side pairs folded 7709's again.
-void unfold_together(const std::vector<Together>& sets, const Mesh& mesh, const Topology& topo) {
+void unfold_together(const std::vector<Together>& sets, const std::vector<MuscleField>& fields, const Mesh& mesh,
+                     const Topology& topo) {
   // A set runs again only when another has eased one of its fields since
   // it last ran (each field's version counts its easings).
   std::unordered_map<const MuscleField*, int> version;
@@ -206,7 +231,7 @@ void unfold_together(const std::vector<Together>& sets, const Mesh& mesh, const 
     return out;
   };
   std::vector<std::vector<int>> ran(sets.size());
-  FoldTest test(mesh, topo);
+  FoldTest test(mesh, topo, fields);
   for (int pass = 0; pass < kPairPasses; ++pass) {
     bool eased = false;
     for (size_t i = 0; i < sets.size(); ++i) {
@@ -298,7 +323,7 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
   for (MuscleField& f : fields) unfold_field(f, mesh, topo, kUnfoldRounds);
   std::vector<Together> sets = pairs_together(fields);
   for (Together& t : expressions_together(fields, together)) sets.push_back(std::move(t));
-  unfold_together(sets, mesh, topo);
+  unfold_together(sets, fields, mesh, topo);
   return fields;
 }
 

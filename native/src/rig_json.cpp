@@ -12,6 +12,11 @@ constexpr double kDeg = M_PI / 180.0;
 
 Json vec(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 vec(const Json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Json vecs(const std::vector<Vec3>& v) {
+  Json out = Json::array();
+  for (const Vec3& p : v) out.push_back(vec(p));
+  return out;
+}
 
 Json linear_json(const LinearMuscle& m) {
   Json j = {{"name", m.name},
@@ -37,6 +42,8 @@ Json eyelid_json(const Eyelid& e) {
   return {{"centre", vec(e.centre)},       {"axis", vec(e.axis)},         {"radius", e.radius},
           {"centre_from", e.centre_from},  {"eyeball_parts", e.eyeball_parts},
           {"vertices", e.vertices},        {"turn_radians", e.turn},      {"stretch", e.stretch}, {"slide", e.slide},
+          {"widen_turn_radians", e.widen_turn},
+          {"path_vertices", e.path_vertices},      {"path_offsets", vecs(e.path_offsets)},
           {"hold_vertices", e.hold_vertices}, {"hold", e.hold},
           {"upper_rim", e.upper_rim},
           {"lower_rim", e.lower_rim},      {"note", e.note}};
@@ -54,6 +61,13 @@ Eyelid eyelid_from(const Json& j) {
   e.stretch = j.at("stretch").get<std::vector<double>>();
   // (rigs written before lids slid along the axis have none)
   e.slide = j.contains("slide") ? j.at("slide").get<std::vector<double>>() : std::vector<double>(e.vertices.size(), 0.0);
+  // (optional: older rigs widen by the full blink's turns)
+  if (j.contains("widen_turn_radians")) e.widen_turn = j.at("widen_turn_radians").get<std::vector<double>>();
+  // (optional: older rigs' lids go straight their way)
+  if (j.contains("path_vertices")) {
+    e.path_vertices = j.at("path_vertices").get<std::vector<int>>();
+    for (const Json& p : j.at("path_offsets")) e.path_offsets.push_back(vec(p));
+  }
   // (nor did rigs written before a blink held back the muscles' pull)
   if (j.contains("hold_vertices")) {
     e.hold_vertices = j.at("hold_vertices").get<std::vector<int>>();
@@ -194,6 +208,9 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
       check_indices(e->vertices, e->turn.size(), n, "eyelids");
       check_indices(e->vertices, e->stretch.size(), n, "eyelids");
       check_indices(e->vertices, e->slide.size(), n, "eyelids");
+      if (!e->widen_turn.empty()) check_indices(e->vertices, e->widen_turn.size(), n, "eyelids");
+      check_indices(e->path_vertices, e->path_offsets.size() / kPathKnots, n, "eyelid paths");
+      if (e->path_offsets.size() % kPathKnots) throw InputError("rig file: eyelid paths have a value count unlike their vertex count");
       check_indices(e->hold_vertices, e->hold.size(), n, "eyelid holds");
       check_indices(e->upper_rim, e->upper_rim.size(), n, "eyelid rim");
       check_indices(e->lower_rim, e->lower_rim.size(), n, "eyelid rim");

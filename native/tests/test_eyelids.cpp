@@ -7,7 +7,10 @@
 #include <set>
 
 #include "facerig/eyelids.hpp"
+#include "facerig/face_rig.hpp"
+#include "facerig/rig_json.hpp"
 #include "facerig/sphere_fit.hpp"
+#include "test_heads.hpp"
 #include "test_meshes.hpp"
 
 namespace facerig::testing {
@@ -324,6 +327,77 @@ TEST(Eyelids, ABlinkOverAPoseHoldsBackThePullThatWouldKeepItOpen) {
   blink(plain, lid, 0.7);
   blink_over(rest, e.mesh.vertices, lid, 0.7);
   EXPECT_EQ(rest, plain);
+}
+
+TEST(Eyelids, OpeningWiderThanModelledTurnsNothingOver) {
+  // A blink below 0 (ARKit's eyeWide: -0.25). With the caruncle's strip
+  // along the upper rim, the full blink's turns taken the other way folded
+  // 10 triangles at -0.5.
+  const Eye e = eye(false, 0, {0.86, -0.05}, -0.3);
+  const EyelidOptions o;
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f, o).left;
+  ASSERT_EQ(lid.widen_turn.size(), lid.vertices.size());
+  Eyelid as_closing = lid;
+  as_closing.widen_turn.clear();
+  Points before = e.mesh.vertices;
+  blink(before, as_closing, -o.widest);
+  ASSERT_GT(turned_over_count(e.mesh, before), 0);
+  for (double amount : {-0.25, -o.widest}) {
+    Points x = e.mesh.vertices;
+    blink(x, lid, amount);
+    EXPECT_EQ(turned_over_count(e.mesh, x), 0) << amount;
+    // Wider: the upper rim up, the lower down; and only turned, so no lid
+    // vertex comes nearer the eye's centre.
+    double up = 0, down = 0;
+    for (int v : lid.upper_rim) up += x(v, 1) - e.mesh.vertices(v, 1);
+    for (int v : lid.lower_rim) down += e.mesh.vertices(v, 1) - x(v, 1);
+    EXPECT_GT(up, 0) << amount;
+    EXPECT_GT(down, 0) << amount;
+    for (int v : lid.vertices)
+      EXPECT_NEAR((x.row(v) - lid.centre.transpose()).norm(), (e.mesh.vertices.row(v) - lid.centre.transpose()).norm(), 1e-12);
+  }
+}
+
+TEST(Eyelids, HalfWayClosedNothingTurnsOverEither) {
+  // MakeHuman's coarse head: its full blink folds nothing, but each lid
+  // vertex goes its own way there, and on the way 2-6 triangles of the
+  // upper lids turned over (a blink of 0.6-0.9). The way is mended at a
+  // quarter, a half and three quarters (where the add-on's blink keys lie).
+  FACERIG_REQUIRE_HEAD(kMakeHuman);
+  const Mesh& mesh = *load_head(kMakeHuman);
+  const FaceRig rig = build_face_rig(mesh, detect_as_in_file(kMakeHuman));
+  for (const Eyelid* lid : {&rig.eyelids.left, &rig.eyelids.right}) {
+    ASSERT_FALSE(lid->vertices.empty());
+    ASSERT_EQ(lid->path_offsets.size(), kPathKnots * lid->path_vertices.size());
+  }
+  int straight_folds = 0;
+  for (double amount = 0.05; amount < 1; amount += 0.05) {
+    Points x = mesh.vertices, straight = mesh.vertices;
+    for (const Eyelid* lid : {&rig.eyelids.left, &rig.eyelids.right}) {
+      blink(x, *lid, amount);
+      Eyelid no_path = *lid;
+      no_path.path_vertices.clear();
+      no_path.path_offsets.clear();
+      blink(straight, no_path, amount);
+    }
+    EXPECT_EQ(turned_over_count(mesh, x), 0) << amount;
+    straight_folds += turned_over_count(mesh, straight);
+  }
+  EXPECT_GT(straight_folds, 0);
+  // Open and closed are as they were: the offsets are for the way only.
+  Points closed = mesh.vertices, no_path_closed = mesh.vertices;
+  Eyelid no_path = rig.eyelids.left;
+  no_path.path_vertices.clear();
+  no_path.path_offsets.clear();
+  blink(closed, rig.eyelids.left, 1.0);
+  blink(no_path_closed, no_path, 1.0);
+  EXPECT_EQ(closed, no_path_closed);
+  // The rig file keeps the way.
+  const FaceRig back = rig_from_json(rig_to_json(rig), mesh);
+  EXPECT_EQ(back.eyelids.left.path_vertices, rig.eyelids.left.path_vertices);
+  Pose half;
+  half.blink_L = half.blink_R = 0.6;
+  EXPECT_TRUE(evaluate(back, mesh.vertices, half).isApprox(evaluate(rig, mesh.vertices, half), 1e-9));
 }
 
 TEST(Eyelids, AnEyeModelledClosedHasNothingToClose) {

@@ -176,12 +176,18 @@ TEST(RigJson, RoundTripPosesTheSame) {
   add_control(p, rig, "jaw", 12);
   add_control(p, rig, "blink", 1);
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
+  Pose wide;  // (a blink below 0 widens by the lids' own turns)
+  add_control(wide, rig, "blink", -0.25);
+  EXPECT_TRUE(evaluate(back, b.mesh.vertices, wide).isApprox(evaluate(rig, b.mesh.vertices, wide), 1e-9));
   EXPECT_THROW(rig_from_json(rig_to_json(rig), icosphere(1.0, 1)), InputError);
   // A rig written before the lids slid along the axis reads with no slides.
   auto old = nlohmann::json::parse(rig_to_json(rig));
   for (const char* side : {"L", "R"}) old["eyelids"][side].erase("slide");
   const FaceRig before = rig_from_json(old.dump(), b.mesh);
   EXPECT_EQ(before.eyelids.left.slide, std::vector<double>(rig.eyelids.left.vertices.size(), 0.0));
+  // One written before the lids widened by turns of their own widens by the full blink's.
+  for (const char* side : {"L", "R"}) old["eyelids"][side].erase("widen_turn_radians");
+  EXPECT_TRUE(rig_from_json(old.dump(), b.mesh).eyelids.left.widen_turn.empty());
   EXPECT_THROW(rig_from_json("{}", b.mesh), InputError);
   EXPECT_THROW(rig_from_json("{", b.mesh), InputError);
 }

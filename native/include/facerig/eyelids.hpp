@@ -60,7 +60,14 @@ struct EyelidOptions {
   // of a rim (and between the rims), none beyond hold_gone * R, below the
   // lower rim none beyond hold_gone_below * R (blink_over, hold_back).
   double hold_band = 0.5, hold_gone = 1.2, hold_gone_below = 0.7;
+  // A blink below 0 opens the eye wider than modelled (ARKit's eyeWide is
+  // -0.25); down to -widest the lid's widening turns nothing over (widen).
+  double widest = 0.5;
 };
+
+// How many blinks between open and closed a lid's way is mended at (evenly
+// spaced: 1/4, 1/2, 3/4, where the add-on's blink keys lie by default).
+constexpr int kPathKnots = 3;
 
 struct Eyelid {
   Vec3 centre = Vec3::Zero();  // the turns' pivot: the eyeball's centre
@@ -72,6 +79,14 @@ struct Eyelid {
   std::vector<double> turn;    // one each: radians at a full blink (negative: down)
   std::vector<double> stretch; // one each: relative change of the distance from the axis at a full blink
   std::vector<double> slide;   // one each: how far it moves along the axis at a full blink
+  // One each: radians per unit of widening (a blink of -a < 0 turns the
+  // vertex by -a * widen_turn); empty (older rigs): the full blink's turns.
+  std::vector<double> widen_turn;
+  // Skin vertices whose way to closed is mended (mend_path), and for each
+  // kPathKnots offsets, at a blink of 1/4, 1/2 and 3/4 (linear between
+  // them, none at 0 and 1): [vertex 0 at 1/4, at 1/2, at 3/4, vertex 1 ...].
+  std::vector<int> path_vertices;
+  std::vector<Vec3> path_offsets;
   // Skin vertices (the lid's and round it) and, one each, the share of the
   // muscles' pull on them a full blink holds back (blink_over): 1 on the
   // rims, between them and near them, fading away from them.
@@ -96,7 +111,9 @@ struct EyelidRig {
 // InputError when the eye corners are missing. With `mirror` (a skin that is
 // its own mirror image across it) the right lid is the mirror image of the
 // left (its vertices, turns, stretches and rims), so both close alike.
-// Each lid also gets the holds blink_over uses (hold_vertices, hold).
+// Each lid also gets the holds blink_over uses (hold_vertices, hold) and
+// the turns a blink below 0 opens it wider by (widen_turn), and its way
+// between open and closed is mended where it would fold (path_vertices).
 // With `finding` (the mesh's vertices smoothed, for a noisy surface:
 // denoise.hpp) the opening is found there and the turns are worked out at
 // the mesh's own vertices: noise of a twentieth of an edge tips single
@@ -117,6 +134,9 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
 // modelled). The stretch only matches the two rims' distances (a few per
 // cent) and never takes lid skin into the eyeball; the slide spreads a rim
 // that runs steeply (at the corners) along the line where the rims meet.
+// Below 0 the eye opens wider: each vertex only turns, by amount *
+// widen_turn (stretch and slide are the closed lid's, and they would take
+// it into the eyeball). Between 0 and 1 the path offsets are added.
 void blink(Points& positions, const Eyelid& lid, double amount);
 
 // The lid blinked by `amount` over a pose: `positions` is `rest` moved by
