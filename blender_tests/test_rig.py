@@ -4,7 +4,6 @@ surprise, anger, disgust, blink, nothing far away moves, no flips, mirror
 symmetry) on the sample head and, when ../shared is there, on real heads."""
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
@@ -24,18 +23,6 @@ KNOWN_SHORTFALLS = {
     # One triangle turns over in viseme U (lips pushed forward).
     ("ict_7514_0.obj", "no_flip"): (1, "triangle folded in viseme_U"),
 }
-# Heads whose disgust, with a full blink on top, folds a sliver or a few
-# beside the nose, where the levators' pull already bunches the skin and
-# the blink holds part of it back; every other expression must still pass.
-DISGUST_WITH_BLINK_FOLDS = {"ict_7000_0.obj": 1, "ict_7002_0.obj": 2}
-
-
-def check_blink_during_known(test, head, r):
-    folds = {name: int(n) for name, n in re.findall(r"(\w+) gap [\d.]+ % IOD, (\d+) folds", r.detail)}
-    test.assertLessEqual(r.value, 1.0, r.detail)
-    test.assertTrue(set(folds) <= {"disgust"}, r.detail)
-    test.assertLessEqual(folds.get("disgust", 0), DISGUST_WITH_BLINK_FOLDS[head.name], r.detail)
-
 
 def check_head(test, path, symmetric=False, jitter=0.0, seed=1, with_blink=True, with_arkit=True):
     """Every check passes (with_blink: a blink on top of each expression too;
@@ -45,9 +32,7 @@ def check_head(test, path, symmetric=False, jitter=0.0, seed=1, with_blink=True,
     for r in rig_checks.run_checks(head, symmetric, with_blink, with_arkit):
         with test.subTest(head=head.name, check=r.check):
             known = KNOWN_SHORTFALLS.get((head.name, r.check))
-            if r.check == "blink_during" and head.name in DISGUST_WITH_BLINK_FOLDS:
-                check_blink_during_known(test, head, r)
-            elif known:
+            if known:
                 test.assertLessEqual(r.value, known[0], "%s (%s): %s" % (r.check, known[1], r.detail))
             else:
                 test.assertTrue(r.passed, "%s: %s" % (r.check, r.detail))
@@ -128,7 +113,9 @@ class SharedHeadsRigTest(unittest.TestCase):
     def test_random_ict_identities_pass(self):
         # 7002, 7003 and 7008 line their eye sockets a little beyond the
         # eyeball, where the lids' rims once ran round behind the lids (blink
-        # gaps of 1-14 % IOD).
+        # gaps of 1-14 % IOD). 7000 and 7002 folded 1-2 triangles below the
+        # lower lid in disgust with a blink until the holds were evened out
+        # for the expressions.
         for obj, _ in helpers.ict_textured_heads((7000, 7002, 7003, 7008)):
             check_head(self, obj)
 

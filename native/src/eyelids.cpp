@@ -603,11 +603,11 @@ void smooth_turns(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std
 
 // The triangles with a lid vertex: the only ones a blink can turn over.
 std::vector<Eigen::Index> lid_triangles(const Eyelid& lid, const Mesh& mesh) {
-  const std::unordered_set<int> on_lid(lid.vertices.begin(), lid.vertices.end());
+  std::vector<char> on_lid(static_cast<size_t>(mesh.vertices.rows()), 0);
+  for (int v : lid.vertices) on_lid[static_cast<size_t>(v)] = 1;
   std::vector<Eigen::Index> out;
   for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
-    if (on_lid.count(mesh.triangles(t, 0)) || on_lid.count(mesh.triangles(t, 1)) || on_lid.count(mesh.triangles(t, 2)))
-      out.push_back(t);
+    if (on_lid[mesh.triangles(t, 0)] || on_lid[mesh.triangles(t, 1)] || on_lid[mesh.triangles(t, 2)]) out.push_back(t);
   return out;
 }
 

@@ -34,6 +34,9 @@ struct RigOptions {
   // the rig keeps them (MuscleRig::together) and its file too. Empty: each
   // muscle on its own, the named pairs and the mirror partners only.
   std::vector<Preset> expressions;
+  // Rounds of evening out the lids' holds where one of those expressions
+  // with a full blink on top turns a triangle over (even_out_holds).
+  int hold_rounds = 20;
 };
 
 struct FaceRig {
