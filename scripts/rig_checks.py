@@ -22,6 +22,8 @@ inter-ocular distance (IOD, outer eye corners):
                on top still closes the lids (<= 1 % IOD) and folds nothing
   arkit_no_flip (only with --with-arkit) no skin triangle turns over in any
                of native/data/arkit.json's shapes (the add-on's ARKit keys)
+  blink_way    (only with --with-blink-way) no skin triangle turns over on
+               the way: both eyes blinked by 0.05, 0.1, ... 0.95
   symmetry     (only with --symmetric, for a mirror-symmetric head such as
                ICT's neutral) symmetric presets move mirror vertices alike
                (<= 1 % IOD; vertices without a mirror vertex within 0.5 %
@@ -329,6 +331,19 @@ def check_arkit_no_flip(h):
                   if flips else "none")
 
 
+def check_blink_way(h):
+    """(--with-blink-way, not one of the issue's checks) Nothing turns over
+    on the way between open and closed (the add-on's blink keys lie at 1/4,
+    1/2 and 3/4; Blender blends between them)."""
+    flips = {}
+    for amount in np.arange(1, 20) / 20:
+        count, _ = turned_over(h, h.rig.evaluate(h.rest, blink_L=amount, blink_R=amount))
+        if count:
+            flips["%.2f" % amount] = count
+    return Result("blink_way", not flips, max(flips.values(), default=0),
+                  "flipped at " + ", ".join("%s: %d" % kv for kv in flips.items()) if flips else "none")
+
+
 EXPRESSIONS = ("smile", "surprise", "anger", "fear", "sadness", "disgust", "confusion")
 
 
@@ -396,10 +411,10 @@ CHECKS = (check_smile, check_mouth_open, check_surprise, check_anger, check_disg
           check_no_flip)
 
 
-def run_checks(head, symmetric=False, with_blink=False, with_arkit=False):
+def run_checks(head, symmetric=False, with_blink=False, with_arkit=False, with_blink_way=False):
     """Every check on one head: a list of Result."""
     extra = (((check_symmetry,) if symmetric else ()) + ((check_blink_during,) if with_blink else ()) +
-             ((check_arkit_no_flip,) if with_arkit else ()))
+             ((check_arkit_no_flip,) if with_arkit else ()) + ((check_blink_way,) if with_blink_way else ()))
     return [c(head) for c in CHECKS + extra]
 
 
@@ -437,6 +452,8 @@ def main(argv=None):
                     help="also pose every expression with a full blink on top (not one of the issue's checks)")
     ap.add_argument("--with-arkit", action="store_true",
                     help="also pose every ARKit shape of native/data/arkit.json (not one of the issue's checks)")
+    ap.add_argument("--with-blink-way", action="store_true",
+                    help="also blink both eyes by 0.05 to 0.95 (not one of the issue's checks)")
     ap.add_argument("--json", help="write the results here")
     ap.add_argument("--jitter", type=float, default=0.0,
                     help="first move every vertex by Gaussian noise of this share of the head's size "
@@ -457,7 +474,7 @@ def main(argv=None):
     for path in paths:
         try:
             head = Head(path, args.presets, args.jitter, args.seed)
-            name, results = head.name, run_checks(head, args.symmetric, args.with_blink, args.with_arkit)
+            name, results = head.name, run_checks(head, args.symmetric, args.with_blink, args.with_arkit, args.with_blink_way)
         except native().InputError as e:
             # a head the rig refuses is a failure of its own; the others still run
             name, results = os.path.basename(path), [Result("build", False, 0, "no rig: %s" % e)]

@@ -1114,6 +1114,8 @@ std::vector<char> lid_surface(const Mesh& mesh, const std::vector<char>& skin) {
 // blink of -0.25) turned 12-15 triangles of the upper lid's margin over on
 // ICT 7000-7002. Stretch and slide played no part (without them, 11-16).
 void widen(Eyelid& lid, const Mesh& mesh, const Topology& topo, const EyelidOptions& o) {
+  lid.widen_turn.clear();
+  if (lid.vertices.empty()) return;
   std::vector<double> turn(static_cast<size_t>(topo.vertex_count()), 0.0);  // by representative
   std::vector<char> on_lid(static_cast<size_t>(topo.vertex_count()), 0);
   for (size_t i = 0; i < lid.vertices.size(); ++i) {
@@ -1162,7 +1164,6 @@ void widen(Eyelid& lid, const Mesh& mesh, const Topology& topo, const EyelidOpti
     folded = folds();
     if (folded.size() < fewest) fewest = folded.size(), best = turn;
   }
-  lid.widen_turn.clear();
   for (int v : lid.vertices) lid.widen_turn.push_back(best[topo.representative[v]]);
 }
 
