@@ -10,6 +10,7 @@
 #include "facerig/median.hpp"
 #include "facerig/spatial_grid.hpp"
 #include "facerig/sphere_fit.hpp"
+#include "facerig/even_out.hpp"
 #include "facerig/untangle.hpp"
 
 namespace facerig {
@@ -1126,44 +1127,22 @@ void widen(Eyelid& lid, const Mesh& mesh, const Topology& topo, const EyelidOpti
   for (const auto* r : {&lid.upper_rim, &lid.lower_rim})
     for (int v : *r) rim.insert(topo.representative[v]);
   const std::vector<Eigen::Index> near = lid_triangles(lid, mesh);
-  auto folds = [&] {
+  auto folded = [&](const std::vector<double>& turns) {
     Points x = mesh.vertices;
     for (int v : lid.vertices) {
       const Vec3 d = mesh.vertices.row(v).transpose() - lid.centre;
-      x.row(v) = (lid.centre + Eigen::AngleAxisd(-o.widest * turn[topo.representative[v]], lid.axis) * d).transpose();
+      x.row(v) = (lid.centre + Eigen::AngleAxisd(-o.widest * turns[topo.representative[v]], lid.axis) * d).transpose();
     }
     std::vector<Eigen::Index> out;
     for (Eigen::Index t : near)
       if (turned_over(mesh, x, t)) out.push_back(t);
     return out;
   };
-  std::vector<Eigen::Index> folded = folds();
-  size_t fewest = folded.size();
-  std::vector<double> best = turn;
-  for (int round = 0; round < 2 * o.unfold_rounds && !folded.empty(); ++round) {
-    const bool anchored = round < o.unfold_rounds;
-    std::unordered_map<int, std::pair<double, int>> asks;  // representative: (sum, count)
-    for (Eigen::Index t : folded) {
-      int r[3], on_rim = 0;
-      for (int k = 0; k < 3; ++k) {
-        r[k] = topo.representative[mesh.triangles(t, k)];
-        on_rim += anchored && rim.count(r[k]) ? 1 : 0;
-      }
-      double shared = 0;
-      for (int k : r)
-        if (!on_rim || rim.count(k)) shared += turn[k];
-      shared /= on_rim ? on_rim : 3;
-      for (int k : r)
-        if (on_lid[k] && (!on_rim || !rim.count(k))) {
-          auto& a = asks[k];
-          a.first += shared;
-          ++a.second;
-        }
-    }
-    for (const auto& [r, a] : asks) turn[r] = a.first / a.second;
-    folded = folds();
-    if (folded.size() < fewest) fewest = folded.size(), best = turn;
-  }
+  const std::vector<double> best =
+      even_out_folds(
+          turn, mesh, topo, [&](int r) { return !on_lid[r]; }, [&](int r) { return rim.count(r) > 0; }, folded,
+          2 * o.unfold_rounds, o.unfold_rounds)
+          .first;
   for (int v : lid.vertices) lid.widen_turn.push_back(best[topo.representative[v]]);
 }
 

@@ -1,9 +1,8 @@
 #include "facerig/face_rig.hpp"
 
 #include <cmath>
-#include <unordered_map>
-#include <unordered_set>
 
+#include "facerig/even_out.hpp"
 #include "facerig/geometry.hpp"
 #include "facerig/mirror_landmarks.hpp"
 #include "facerig/spatial_grid.hpp"
@@ -54,43 +53,37 @@ namespace {
 // full blink on top still turns a triangle of a lid's holds over, the holds
 // of its corners take their mean (a corner without a hold counts as none
 // and stays so; the rims' stay whole): again, ring by ring, until none
-// turns over or the rounds run out, keeping the round with the fewest.
+// turns over or the rounds run out, keeping the round with the fewest
+// (even_out_folds, both lids at once).
 // Why: below the lower lid towards the nose the levators pull the skin up
 // 1-5 % IOD in disgust, and the hold fading there (0.2-0.5 across a
 // triangle) folded 1-5 triangles with a blink on 22 of 192 ICT heads
 // (surprise, fear or sadness 1-2 on 9 more); evened out, none.
 void even_out_holds(FaceRig& rig, const Mesh& mesh, const Topology& topo, int rounds) {
-  struct Holds {
-    Eyelid* lid;
-    std::unordered_map<int, size_t> slot;  // representative: index in hold
-    std::unordered_set<int> rim;
-    std::vector<Eigen::Index> near;        // triangles with a held corner
-    std::vector<Eigen::Index> folds;
-    std::vector<double> best;
-    size_t fewest = 0;
-  };
-  std::vector<Holds> lids;
-  std::vector<char> held(static_cast<size_t>(topo.vertex_count()), 0);  // by representative
+  // Both lids' holds by representative (0 where none: the lids lie far apart).
+  std::vector<double> hold(static_cast<size_t>(topo.vertex_count()), 0.0);
+  std::vector<char> held(static_cast<size_t>(topo.vertex_count()), 0), fixed(static_cast<size_t>(topo.vertex_count()), 1);
+  std::vector<Eyelid*> lids;
   for (Eyelid* lid : {&rig.eyelids.left, &rig.eyelids.right}) {
     if (lid->hold_vertices.empty()) continue;
-    Holds h{lid, {}, {}, {}, {}, lid->hold, 0};
-    std::vector<char> own(static_cast<size_t>(topo.vertex_count()), 0);  // by representative
+    lids.push_back(lid);
     for (size_t i = 0; i < lid->hold_vertices.size(); ++i) {
       const int r = topo.representative[lid->hold_vertices[i]];
-      h.slot.emplace(r, i);
-      held[r] = own[r] = 1;
+      hold[r] = lid->hold[i];
+      held[r] = 1;
+      fixed[r] = 0;
     }
-    for (const auto* r : {&lid->upper_rim, &lid->lower_rim})
-      for (int v : *r) h.rim.insert(topo.representative[v]);
-    for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
-      for (int k = 0; k < 3; ++k)
-        if (own[topo.representative[mesh.triangles(t, k)]]) {
-          h.near.push_back(t);
-          break;
-        }
-    lids.push_back(std::move(h));
+    for (const auto* rim : {&lid->upper_rim, &lid->lower_rim})
+      for (int v : *rim) fixed[topo.representative[v]] = 1;
   }
   if (lids.empty()) return;
+  std::vector<Eigen::Index> near;  // triangles with a held corner
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (held[topo.representative[mesh.triangles(t, k)]]) {
+        near.push_back(t);
+        break;
+      }
   // Each expression's muscles with both eyes shut; only those that pull
   // some held skin can fold it.
   std::vector<Pose> poses;
@@ -106,50 +99,23 @@ void even_out_holds(FaceRig& rig, const Mesh& mesh, const Topology& topo, int ro
     pose.blink_L = pose.blink_R = 1;
     if (pulls) poses.push_back(std::move(pose));
   }
-  auto find_folds = [&] {
-    for (Holds& h : lids) h.folds.clear();
+  auto store = [&](const std::vector<double>& values) {
+    for (Eyelid* lid : lids)
+      for (size_t i = 0; i < lid->hold_vertices.size(); ++i) lid->hold[i] = values[topo.representative[lid->hold_vertices[i]]];
+  };
+  auto folded = [&](const std::vector<double>& values) {
+    store(values);
+    std::vector<Eigen::Index> out;
     for (const Pose& pose : poses) {
       const Points x = evaluate(rig, mesh.vertices, pose);
-      for (Holds& h : lids)
-        for (Eigen::Index t : h.near)
-          if (turned_over(mesh, x, t)) h.folds.push_back(t);
+      for (Eigen::Index t : near)
+        if (turned_over(mesh, x, t)) out.push_back(t);
     }
+    return out;
   };
-  find_folds();
-  for (Holds& h : lids) h.fewest = h.folds.size();
-  for (int round = 0; round < rounds; ++round) {
-    bool any = false;
-    for (Holds& h : lids) {
-      if (h.folds.empty()) continue;
-      any = true;
-      std::vector<double>& hold = h.lid->hold;
-      std::unordered_map<size_t, std::pair<double, int>> asks;
-      for (Eigen::Index t : h.folds) {
-        double mean = 0;
-        for (int k = 0; k < 3; ++k) {
-          const auto it = h.slot.find(topo.representative[mesh.triangles(t, k)]);
-          mean += it == h.slot.end() ? 0.0 : hold[it->second] / 3;
-        }
-        for (int k = 0; k < 3; ++k) {
-          const int r = topo.representative[mesh.triangles(t, k)];
-          const auto it = h.slot.find(r);
-          if (it == h.slot.end() || h.rim.count(r)) continue;
-          auto& a = asks[it->second];
-          a.first += mean;
-          ++a.second;
-        }
-      }
-      for (const auto& [i, a] : asks) hold[i] = a.first / a.second;
-      // (copies share their representative's hold)
-      for (size_t i = 0; i < h.lid->hold_vertices.size(); ++i)
-        hold[i] = hold[h.slot.at(topo.representative[h.lid->hold_vertices[i]])];
-    }
-    if (!any) break;
-    find_folds();
-    for (Holds& h : lids)
-      if (h.folds.size() < h.fewest) h.fewest = h.folds.size(), h.best = h.lid->hold;
-  }
-  for (Holds& h : lids) h.lid->hold = h.best;
+  store(even_out_folds(
+            hold, mesh, topo, [&](int r) { return fixed[r] != 0; }, [](int) { return false; }, folded, rounds)
+            .first);
 }
 
 }  // namespace

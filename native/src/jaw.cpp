@@ -5,6 +5,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "facerig/even_out.hpp"
+
 namespace facerig {
 namespace {
 
@@ -171,35 +173,19 @@ int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, cons
   for (int v = 0; v < n; ++v)
     if (on_reached[topo.representative[v]]) moving.push_back(v);
   std::vector<Points> at(angles.size(), mesh.vertices);
-  auto folded = [&] {
+  auto folded = [&](const std::vector<double>& w) {
     for (size_t a = 0; a < angles.size(); ++a)
       for (int v : moving)
-        at[a].row(v) = turned(jaw, mesh.vertices.row(v).transpose(), weight[topo.representative[v]] * angles[a]).transpose();
+        at[a].row(v) = turned(jaw, mesh.vertices.row(v).transpose(), w[topo.representative[v]] * angles[a]).transpose();
     std::vector<Eigen::Index> out;
     for (Eigen::Index t : reached)
       if (std::any_of(at.begin(), at.end(), [&](const Points& x) { return turned_over(mesh, x, t); })) out.push_back(t);
     return out;
   };
-  std::vector<Eigen::Index> folds = folded();
-  if (folds.empty()) return 0;
-  size_t fewest = folds.size();
   const std::vector<double> first = weight;
-  std::vector<double> best = weight;
-  for (int round = 0; round < rounds && !folds.empty(); ++round) {
-    std::unordered_map<int, std::pair<double, int>> asks;  // representative: (sum, count)
-    for (Eigen::Index t : folds) {
-      double mean = 0;
-      for (int k = 0; k < 3; ++k) mean += weight[topo.representative[mesh.triangles(t, k)]] / 3;
-      for (int k = 0; k < 3; ++k) {
-        auto& a = asks[topo.representative[mesh.triangles(t, k)]];
-        a.first += mean;
-        ++a.second;
-      }
-    }
-    for (const auto& [r, a] : asks) weight[r] = a.first / a.second;
-    folds = folded();
-    if (folds.size() < fewest) fewest = folds.size(), best = weight;
-  }
+  const auto [best, fewest] = even_out_folds(
+      weight, mesh, topo, [](int) { return false; }, [](int) { return false; }, folded, rounds);
+  if (best == first) return static_cast<int>(fewest);
   // (only the evened-out vertices change: a copy welded to skin from
   // another part may have had its own weight)
   std::vector<double> own(static_cast<size_t>(n), 0.0);
