@@ -302,15 +302,21 @@ def turned_over(h, posed):
     return int(over.sum()), int((over & proper).sum())
 
 
-def check_no_flip(h):
+def flip_result(check, h, posed):
+    """The Result of `check`: no skin triangle turns over in any of the
+    (name, positions) of `posed`."""
     flips = {}
-    for name in h.presets:
-        count, proper = turned_over(h, h.pose(name))
+    for name, positions in posed:
+        count, proper = turned_over(h, positions)
         if count:
             flips[name] = (count, proper)
-    return Result("no_flip", not flips, sum(c for c, _ in flips.values()),
+    return Result(check, not flips, sum(c for c, _ in flips.values()),
                   "flipped: " + ", ".join("%s %d (%d on the skin proper)" % (k, c, p) for k, (c, p) in flips.items())
                   if flips else "none")
+
+
+def check_no_flip(h):
+    return flip_result("no_flip", h, ((name, h.pose(name)) for name in h.presets))
 
 
 ARKIT = os.path.join(REPO, "native", "data", "arkit.json")
@@ -321,14 +327,8 @@ def check_arkit_no_flip(h):
     over in any ARKit shape (eyeWide opens the lids wider than modelled)."""
     with open(ARKIT) as f:
         shapes = {p["name"]: p["controls"] for p in native().parse_presets(f.read())}
-    flips = {}
-    for name, controls in shapes.items():
-        count, proper = turned_over(h, h.rig.evaluate(h.rest, controls=controls))
-        if count:
-            flips[name] = (count, proper)
-    return Result("arkit_no_flip", not flips, sum(c for c, _ in flips.values()),
-                  "flipped: " + ", ".join("%s %d (%d on the skin proper)" % (k, c, p) for k, (c, p) in flips.items())
-                  if flips else "none")
+    return flip_result("arkit_no_flip", h,
+                       ((name, h.rig.evaluate(h.rest, controls=controls)) for name, controls in shapes.items()))
 
 
 def check_blink_way(h):

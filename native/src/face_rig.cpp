@@ -5,6 +5,7 @@
 #include "facerig/even_out.hpp"
 #include "facerig/geometry.hpp"
 #include "facerig/mirror_landmarks.hpp"
+#include "facerig/presets.hpp"
 #include "facerig/spatial_grid.hpp"
 
 namespace facerig {
@@ -88,15 +89,12 @@ void even_out_holds(FaceRig& rig, const Mesh& mesh, const Topology& topo, int ro
   // some held skin can fold it.
   std::vector<Pose> poses;
   for (const Preset& p : rig.muscles.together) {
-    Pose pose;
-    pose.contractions.assign(rig.muscles.fields.size(), 0.0);
-    bool pulls = false;
-    for (const auto& [name, value] : p.controls)
-      if (const int k = rig.muscle_index(name); k >= 0) {
-        pose.contractions[static_cast<size_t>(k)] += value;
-        for (int v : rig.muscles.fields[static_cast<size_t>(k)].vertices) pulls |= held[topo.representative[v]] != 0;
-      }
+    Pose pose = preset_pose(rig, p);
     pose.blink_L = pose.blink_R = 1;
+    bool pulls = false;
+    for (size_t k = 0; k < pose.contractions.size(); ++k)
+      if (pose.contractions[k] != 0)
+        for (int v : rig.muscles.fields[k].vertices) pulls |= held[topo.representative[v]] != 0;
     if (pulls) poses.push_back(std::move(pose));
   }
   auto store = [&](const std::vector<double>& values) {
