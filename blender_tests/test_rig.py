@@ -161,6 +161,15 @@ class SharedHeadsRigTest(unittest.TestCase):
         for obj, _ in helpers.ict_textured_heads((7000, 7004)):
             check_head(self, helpers.decimated(obj, 0.35))
 
+    def test_coarser_decimated_identities_close_their_eyes(self):
+        # A quarter and a seventh of the faces: 4-10 vertices a rim. One
+        # rim's straight edges sagged inside the curve the other's vertices
+        # meet on, or ran up to a blunt corner that stays: 7004's left eye
+        # closed to 2.6 % IOD and 7009's to 2.6 % before the rim vertices
+        # went onto the other rim's edges.
+        for (obj, _), ratio in zip(helpers.ict_textured_heads((7004, 7009)), (0.25, 0.15)):
+            check_head(self, helpers.decimated(obj, ratio))
+
     def test_makehuman_head_passes(self):
         # Another topology, coarse, no texture (its upper lip rose 0.2 % IOD in disgust).
         check_head(self, self.path("makehuman/makehuman_head.obj"))

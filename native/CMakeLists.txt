@@ -27,7 +27,8 @@ if(FACERIG_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB FACERIG_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
   add_executable(facerig_tests ${FACERIG_TEST_SOURCES})
-  target_link_libraries(facerig_tests PRIVATE facerig_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+  target_link_libraries(facerig_tests PRIVATE facerig_core nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
+                                              OpenMeshCore OpenMeshTools)
   target_compile_definitions(facerig_tests PRIVATE
     FACERIG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FACERIG_BINARY_DIR="${CMAKE_BINARY_DIR}")

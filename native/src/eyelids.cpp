@@ -73,6 +73,13 @@ Chart chart(const Vec3& p, const Eyelid& lid, const HeadFrame& f) {
   return {s, std::atan2(d.dot(f.up), d.dot(f.front)), d.norm(), (d - s * lid.axis).norm()};
 }
 
+// A gap between the rims, at a rim vertex `vertex` at s along the axis.
+struct RimGap {
+  double gap, s;
+  int vertex;
+  bool upper;  // on the upper rim
+};
+
 // 1 at t <= 0, 0 at t >= 1, a raised cosine between (no kink where it ends).
 double fade(double t) {
   t = std::clamp(t, 0.0, 1.0);
@@ -784,6 +791,15 @@ std::pair<std::vector<char>, std::vector<Eigen::Vector3i>> mendable(const Eyelid
   return {std::move(movable), std::move(tris)};
 }
 
+// Where mending may take vertex v, proposed at d from the centre: no nearer
+// the centre than the blink's limit (lid_limit, or kMendClearance off the
+// eyeball where that is nearer), nor than it was.
+Vec3 kept_off_eyeball(const Eyelid& lid, const Mesh& mesh, const EyelidOptions& o, int v, const Vec3& d) {
+  const double limit = std::min(lid_limit(lid, o), (1 + kMendClearance) * lid.radius);
+  const double least = std::min((mesh.vertices.row(v).transpose() - lid.centre).norm(), limit);
+  return lid.centre + kept_out(lid, d, least);
+}
+
 // What still turns over after `untangle`, mended in the closed lid by
 // moving corners the least that turns each such triangle back
 // (`untangle_triangles`): every skin corner of the lid's triangles, the
@@ -801,14 +817,12 @@ std::pair<std::vector<char>, std::vector<Eigen::Vector3i>> mendable(const Eyelid
 void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                      const EyelidOptions& o, double most_gap) {
   if (o.mend_rounds <= 0 || lid.vertices.empty()) return;
-  const double limit = std::min(lid_limit(lid, o), (1 + kMendClearance) * lid.radius);
   Points x = mesh.vertices;
   blink(x, lid, 1.0);
   const Points before = x;
   const auto [movable, tris] = mendable(lid, mesh, topo, skin);
   std::unordered_map<int, double> room = rim_room(lid, before);
   auto constrain = [&](int v, const Vec3& p) {
-    const Vec3 d0 = mesh.vertices.row(v).transpose() - lid.centre;
     Vec3 d1 = p - lid.centre;
     if (const auto it = room.find(v); it != room.end()) {
       // Off the meeting line, not along it: where the rims run steeply (at
@@ -819,7 +833,7 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
       off -= off.dot(lid.axis) * lid.axis;
       d1 = met + (off.norm() > it->second ? Vec3(off * (it->second / off.norm())) : off);
     }
-    return Vec3(lid.centre + kept_out(lid, d1, std::min(d0.norm(), limit)));
+    return kept_off_eyeball(lid, mesh, o, v, d1);
   };
   // (room everywhere, 4 times as much, mended 15 -> 6 triangles over ICT's
   // 20 heads, and opened gaps where nothing needed it)
@@ -937,6 +951,93 @@ Vec3 rim_point(const Points& x, const std::vector<std::pair<double, int>>& rim, 
   const auto lo = hi - 1;
   const double t = hi->first > lo->first ? (s - lo->first) / (hi->first - lo->first) : 0.0;
   return ((1 - t) * x.row(lo->second) + t * x.row(hi->second)).transpose();
+}
+
+
+// The gap between the rims at each rim vertex where eyelid_gap measures:
+// from one rim's polyline to the other's at the vertex's place along the
+// axis. Across the opening only, its corners left out: there the rims
+// already meet (round the caruncle they run up and down, and "across" has
+// no meaning).
+std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
+  std::vector<RimGap> out;
+  if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return out;
+  const auto upper = along_axis(x, lid.upper_rim, lid), lower = along_axis(x, lid.lower_rim, lid);
+  const std::pair<double, double> span = rims_span(x, lid);
+  for (const auto* rim : {&upper, &lower})
+    for (const auto& [s, v] : *rim)
+      if (measured(s, span)) out.push_back({(rim_point(x, upper, s) - rim_point(x, lower, s)).norm(), s, v, rim == &upper});
+  return out;
+}
+
+// Where the closed eye is still open wider than `most_gap`, the rim vertex
+// at the widest gap goes onto the other rim's polyline (no nearer the centre
+// than the blink's limit), where that narrows the gaps (the widest no wider,
+// their excess over most_gap less) and turns nothing over; then the next
+// widest, each tried once after every change.
+// Why: the rims meet on one line, but each rim's polyline runs straight
+// between its own vertices. With a few vertices a rim (decimated ICT heads:
+// 4-12), one rim's edges sag 1.1-1.5 % IOD inside the curve the other's
+// vertices meet on, and where a blunt corner of the opening stays put (its
+// ends are two vertices a fifth of the eyeball's radius apart), the rim
+// running up to it is left open 2-2.5 % IOD well inside the span.
+void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+               const EyelidOptions& o, double most_gap) {
+  if (lid.vertices.empty()) return;
+  Points x = mesh.vertices;
+  blink(x, lid, 1.0);
+  if (!(eyelid_gap(x, lid) > most_gap)) return;
+  const Points before = x;
+  auto [movable, tris] = mendable(lid, mesh, topo, skin);
+  std::unordered_set<int> rim;  // by representative: what the gaps are measured on, which mending keeps
+  for (const auto* r : {&lid.upper_rim, &lid.lower_rim})
+    for (int v : *r) rim.insert(topo.representative[v]), movable[topo.representative[v]] = 0;
+  auto folds = [&](const Points& at) {
+    return std::count_if(tris.begin(), tris.end(), [&](const Eigen::Vector3i& t) { return faces_back(mesh.vertices, at, t); });
+  };
+  struct Score {
+    double widest = 0, excess = 0;
+  };
+  auto score = [&](const Points& at) {
+    Score out;
+    for (const RimGap& g : rim_gaps(at, lid))
+      out.widest = std::max(out.widest, g.gap), out.excess += std::max(0.0, g.gap - most_gap);
+    return out;
+  };
+  auto constrain = [&](int v, const Vec3& p) { return kept_off_eyeball(lid, mesh, o, v, p - lid.centre); };
+  const double limit = lid_limit(lid, o);
+  const long folded = folds(x);
+  Score now = score(x);
+  std::unordered_set<int> tried;
+  for (size_t moves = 0; now.widest > most_gap && moves < 2 * rim.size();) {
+    std::optional<RimGap> pick;
+    for (const RimGap& g : rim_gaps(x, lid))
+      if (g.gap > most_gap && !tried.count(topo.representative[g.vertex]) && (!pick || g.gap > pick->gap)) pick = g;
+    if (!pick) break;
+    const int r = topo.representative[pick->vertex];
+    tried.insert(r);
+    const auto other = along_axis(x, pick->upper ? lid.lower_rim : lid.upper_rim, lid);
+    const double least = std::min((mesh.vertices.row(r).transpose() - lid.centre).norm(), limit);
+    const Vec3 onto = rim_point(x, other, pick->s);
+    // (all the way, else half: where the skin cannot give that much)
+    for (double share : {1.0, 0.5}) {
+      Points trial = x;
+      const Vec3 to = (1 - share) * x.row(r).transpose() + share * onto;
+      trial.row(r) = (lid.centre + kept_out(lid, to - lid.centre, least)).transpose();
+      const Score then = score(trial);
+      if (then.widest > now.widest || then.excess >= now.excess) continue;
+      // (the skin behind the rim gives where the rim vertex moving turns it over)
+      if (folds(trial) > folded)
+        untangle_triangles(trial, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
+      if (folds(trial) > folded) continue;
+      x = std::move(trial);
+      now = then;
+      tried.clear();
+      ++moves;
+      break;
+    }
+  }
+  adopt_closed(lid, mesh, topo, before, x);
 }
 
 
@@ -1162,11 +1263,7 @@ void mend_path(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
   lid.path_offsets.clear();
   if (o.mend_rounds <= 0 || lid.vertices.empty()) return;
   const auto [movable, tris] = mendable(lid, mesh, topo, skin);
-  const double limit = std::min(lid_limit(lid, o), (1 + kMendClearance) * lid.radius);
-  auto constrain = [&](int v, const Vec3& p) {
-    const double least = std::min((mesh.vertices.row(v).transpose() - lid.centre).norm(), limit);
-    return Vec3(lid.centre + kept_out(lid, p - lid.centre, least));
-  };
+  auto constrain = [&](int v, const Vec3& p) { return kept_off_eyeball(lid, mesh, o, v, p - lid.centre); };
   std::vector<Points> moved;  // per knot, by representative
   for (int k = 1; k <= kPathKnots; ++k) {
     Points x = mesh.vertices;
@@ -1208,6 +1305,7 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
                              l[Landmark::eye_outer_R].position, f, o, most_gap, found_at);
   }
   for (Eyelid* lid : {&rig.left, &rig.right}) {
+    meet_rims(*lid, mesh, topo, skin, o, most_gap);
     hold_back(*lid, mesh, topo, skin, f, o);
     widen(*lid, mesh, topo, o);
     mend_path(*lid, mesh, topo, skin, o);
@@ -1272,15 +1370,8 @@ void blink_over(Points& x, const Points& rest, const Eyelid& lid, double amount)
 }
 
 double eyelid_gap(const Points& x, const Eyelid& lid) {
-  if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return 0;
-  const auto upper = along_axis(x, lid.upper_rim, lid), lower = along_axis(x, lid.lower_rim, lid);
-  // Across the opening, corners left out: there the rims already meet (round
-  // the caruncle they run up and down, and "across" has no meaning).
-  const std::pair<double, double> span = rims_span(x, lid);
   double gap = 0;
-  for (const auto* rim : {&upper, &lower})
-    for (const auto& [s, v] : *rim)
-      if (measured(s, span)) gap = std::max(gap, (rim_point(x, upper, s) - rim_point(x, lower, s)).norm());
+  for (const RimGap& g : rim_gaps(x, lid)) gap = std::max(gap, g.gap);
   return gap;
 }
 

@@ -10,6 +10,7 @@
 #include "facerig/face_rig.hpp"
 #include "facerig/rig_json.hpp"
 #include "facerig/sphere_fit.hpp"
+#include "test_decimated.hpp"
 #include "test_heads.hpp"
 #include "test_meshes.hpp"
 
@@ -186,6 +187,32 @@ TEST(Eyelids, AFullBlinkClosesTheEyeWithoutEnteringTheEyeball) {
   Points none = e.mesh.vertices;
   blink(none, lid, 0.0);
   EXPECT_EQ(none, e.mesh.vertices);
+}
+
+TEST(Eyelids, RimsOfAFewVerticesStillMeet) {
+  // ICT's neutral head decimated by OpenMesh's quadric decimater to 35 % of
+  // its triangles: 6-9 vertices a rim. The right eye closed to 1.53 % IOD,
+  // where one rim's straight edges sagged inside the curve the other's
+  // vertices meet on; its rim vertices now go onto the other rim's edges.
+  FACERIG_REQUIRE_HEAD(kIct);
+  const Mesh mesh = decimated(*load_head(kIct), 0.35);
+  const Detection d = detect_landmarks(mesh);
+  const FaceRig rig = build_face_rig(mesh, d);
+  const double iod = (d.landmarks[Landmark::eye_outer_L].position - d.landmarks[Landmark::eye_outer_R].position).norm();
+  Points closed = mesh.vertices;
+  for (const Eyelid* lid : {&rig.eyelids.left, &rig.eyelids.right}) {
+    ASSERT_GE(lid->upper_rim.size(), 2u);
+    ASSERT_GE(lid->lower_rim.size(), 2u);
+    EXPECT_LE(lid->upper_rim.size() + lid->lower_rim.size(), 20u);  // (coarse, as meant)
+    blink(closed, *lid, 1.0);
+  }
+  for (const Eyelid* lid : {&rig.eyelids.left, &rig.eyelids.right}) {
+    EXPECT_LE(eyelid_gap(closed, *lid), 0.01 * iod);
+    for (int v : lid->vertices)  // (lid skin that starts outside the eyeball stays outside)
+      if ((mesh.vertices.row(v).transpose() - lid->centre).norm() > lid->radius)
+        EXPECT_GE((closed.row(v).transpose() - lid->centre).norm(), lid->radius) << v;
+  }
+  EXPECT_EQ(turned_over_count(mesh, closed), 0);
 }
 
 // Triangles near the lid that a full blink turns over.
