@@ -145,6 +145,13 @@ class SharedHeadsRigTest(unittest.TestCase):
         for obj, _ in helpers.ict_textured_heads((7709, 7810)):
             check_head(self, obj)
 
+    def test_identities_whose_inner_corners_folded_pass(self):
+        # The closed lids' mend stopped short at the inner corner, held to a
+        # closed eye, and 5 (7301) and 6 (7822) triangles stayed turned over;
+        # it may open the eye a little now, and the rims meet again after.
+        for obj, _ in helpers.ict_textured_heads((7301, 7822)):
+            check_head(self, obj)
+
     def test_noisy_identities_close_their_eyes(self):
         # Noise of a twentieth of an edge (3e-4 of the head's size) tipped
         # single triangles across the lines between lid, eyeball and socket

@@ -51,6 +51,16 @@ constexpr double kRimGive = 0.005;
 constexpr double kCornerGive = 0.03;
 // Each doubled this many times at most, where triangles are still turned over.
 constexpr int kGiveSteps = 4;
+// untangle_closed may leave the closed eye open this many times the gap a
+// blink closes to (most_gap) while the rims give; meet_rims closes it again
+// after. Held to most_gap itself, the mend stopped short at the inner
+// corners of ICT 7206, 7301 and 7822, which kept 3-6 triangles turned over
+// (1.25 mended 7301 only; 1.5-3 all three, alike).
+constexpr double kMendOpens = 1.5;
+// meet_rims, mending what moving a rim vertex turns over, lets the other
+// rim vertices give this share of the eyeball's radius (0.015: 2 failing
+// checks left on 12 heads decimated to a third; 0.03 and 0.06: none).
+constexpr double kMeetGive = 0.03;
 // The mend may take lid skin to this share of the radius off the eyeball,
 // inside the clearance the blink keeps (EyelidOptions::lid_clearance): ICT
 // 7008's outer corner lies pressed onto the eyeball, and 3 triangles there
@@ -810,7 +820,8 @@ Vec3 kept_off_eyeball(const Eyelid& lid, const Mesh& mesh, const EyelidOptions& 
 // eyeball where that is nearer), nor than it was, and a rim vertex only off
 // the meeting line, within its room (rim_room), which doubles, up to
 // kGiveSteps times, where triangles are still turned over, as long as the
-// rims stay within `most_gap` (or what they were). The Laplacian pass
+// rims stay within kMendOpens times `most_gap` (or what they were; meet_rims
+// closes them after). The Laplacian pass
 // mends most; this one those it cannot: triangles lying flat on the
 // meeting line with all their corners on the rims, and those at the
 // corners.
@@ -837,7 +848,7 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
   };
   // (room everywhere, 4 times as much, mended 15 -> 6 triangles over ICT's
   // 20 heads, and opened gaps where nothing needed it)
-  most_gap = std::max(most_gap, eyelid_gap(before, lid));
+  most_gap = std::max(kMendOpens * most_gap, eyelid_gap(before, lid));
   for (int step = 0;; ++step) {
     const Points last = x;
     untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
@@ -971,16 +982,21 @@ std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
 }
 
 // Where the closed eye is still open wider than `most_gap`, the rim vertex
-// at the widest gap goes onto the other rim's polyline (no nearer the centre
-// than the blink's limit), where that narrows the gaps (the widest no wider,
-// their excess over most_gap less) and turns nothing over; then the next
-// widest, each tried once after every change.
+// at the widest gap goes onto the other rim's polyline (all the way, else
+// half way; no nearer the centre than the blink's limit), and where that
+// turns triangles over they are mended (untangle_triangles: the lid's skin
+// and the skin round it, the other rim vertices by up to kMeetGive). Kept
+// where it narrows the gaps (the widest no wider, their excess over
+// most_gap less) and turns no more over; then the next widest, each tried
+// once after every change.
 // Why: the rims meet on one line, but each rim's polyline runs straight
 // between its own vertices. With a few vertices a rim (decimated ICT heads:
 // 4-12), one rim's edges sag 1.1-1.5 % IOD inside the curve the other's
 // vertices meet on, and where a blunt corner of the opening stays put (its
 // ends are two vertices a fifth of the eyeball's radius apart), the rim
-// running up to it is left open 2-2.5 % IOD well inside the span.
+// running up to it is left open 2-2.5 % IOD well inside the span. On clean
+// ICT heads the rims round the inner corner left 7318, 7821 and 7822 open
+// 1.0-1.5 % IOD.
 void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                const EyelidOptions& o, double most_gap) {
   if (lid.vertices.empty()) return;
@@ -989,9 +1005,9 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
   if (!(eyelid_gap(x, lid) > most_gap)) return;
   const Points before = x;
   auto [movable, tris] = mendable(lid, mesh, topo, skin);
-  std::unordered_set<int> rim;  // by representative: what the gaps are measured on, which mending keeps
+  std::unordered_set<int> rim;  // by representative
   for (const auto* r : {&lid.upper_rim, &lid.lower_rim})
-    for (int v : *r) rim.insert(topo.representative[v]), movable[topo.representative[v]] = 0;
+    for (int v : *r) rim.insert(topo.representative[v]);
   auto folds = [&](const Points& at) {
     return std::count_if(tris.begin(), tris.end(), [&](const Eigen::Vector3i& t) { return faces_back(mesh.vertices, at, t); });
   };
@@ -1004,9 +1020,18 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
       out.widest = std::max(out.widest, g.gap), out.excess += std::max(0.0, g.gap - most_gap);
     return out;
   };
-  auto constrain = [&](int v, const Vec3& p) { return kept_off_eyeball(lid, mesh, o, v, p - lid.centre); };
+  Points moved;  // (the closed lid with one rim vertex moved: the other rims give from there)
+  auto constrain = [&](int v, const Vec3& p) {
+    Vec3 q = p;
+    if (rim.count(v)) {
+      const Vec3 from = moved.row(v).transpose();
+      const double give = kMeetGive * lid.radius;
+      if ((q - from).norm() > give) q = from + (q - from) * (give / (q - from).norm());
+    }
+    return kept_off_eyeball(lid, mesh, o, v, q - lid.centre);
+  };
   const double limit = lid_limit(lid, o);
-  const long folded = folds(x);
+  long folded = folds(x);
   Score now = score(x);
   std::unordered_set<int> tried;
   for (size_t moves = 0; now.widest > most_gap && moves < 2 * rim.size();) {
@@ -1024,14 +1049,23 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
       Points trial = x;
       const Vec3 to = (1 - share) * x.row(r).transpose() + share * onto;
       trial.row(r) = (lid.centre + kept_out(lid, to - lid.centre, least)).transpose();
-      const Score then = score(trial);
+      Score then = score(trial);
       if (then.widest > now.widest || then.excess >= now.excess) continue;
-      // (the skin behind the rim gives where the rim vertex moving turns it over)
-      if (folds(trial) > folded)
+      // (the skin round it, the other rim vertices a little, give where that turns a triangle over)
+      if (folds(trial) > folded) {
+        moved = trial;
+        const char keep = movable[r];
+        movable[r] = 0;
         untangle_triangles(trial, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
-      if (folds(trial) > folded) continue;
+        movable[r] = keep;
+        then = score(trial);
+        if (then.widest > now.widest || then.excess >= now.excess) continue;
+      }
+      const long folded_then = folds(trial);
+      if (folded_then > folded) continue;
       x = std::move(trial);
       now = then;
+      folded = folded_then;
       tried.clear();
       ++moves;
       break;
