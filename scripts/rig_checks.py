@@ -17,6 +17,9 @@ inter-ocular distance (IOD, outer eye corners):
                rims <= 1 % IOD, and no lid vertex ends inside the eyeball;
                an eye with a fitted eyeball part but no opening found fails
   still        back of the head, ears and neck move < 0.1 % IOD in every preset
+  eyes_still   the eyeballs (separate parts with a third or more of their
+               vertices inside an eye's fitted eyeball sphere, and half within
+               1.05 of its radius) do not move in any preset
   no_flip      no skin triangle turns over in any preset
   blink_during (only with --with-blink) every expression with a full blink
                on top still closes the lids (<= 1 % IOD) and folds nothing
@@ -291,6 +294,37 @@ def check_still(h):
         int(far.sum()), worst, which or "-"))
 
 
+def eyeball_vertices(h):
+    """The vertices of the separate parts that lie in an eye's fitted eyeball
+    sphere: a third or more of their vertices inside it, half within 1.05 of
+    its radius (the sclera, the iris and what bulges a little past the
+    sphere; not lash cards or shells along the lid margins)."""
+    out = np.zeros(len(h.rest), bool)
+    for side in "LR":
+        lid = h.rig.eyelid(side)
+        if lid["centre_from"] != "eyeball part":
+            continue
+        r = np.linalg.norm(h.rest - np.asarray(lid["centre"], float), axis=1) / lid["radius"]
+        for p in np.unique(h.part[~h.skin]):
+            mine = h.part == p
+            if np.mean(r[mine] < 1.0) >= 1 / 3 and np.median(r[mine]) <= 1.05:
+                out |= mine
+    return out
+
+
+def check_eyes_still(h):
+    eyes = eyeball_vertices(h)
+    if not eyes.any():
+        return Result("eyes_still", True, 0.0, "no eyeball parts")
+    worst, which = 0.0, ""
+    for name in h.presets:
+        m = 100.0 * np.linalg.norm(h.pose(name)[eyes] - h.rest[eyes], axis=1).max() / h.iod
+        if m > worst:
+            worst, which = m, name
+    return Result("eyes_still", worst == 0.0, worst, "%d eyeball vertices, most moved %.3f %% IOD (%s)" % (
+        int(eyes.sum()), worst, which or "-"))
+
+
 def normals(points, triangles):
     return np.cross(points[triangles[:, 1]] - points[triangles[:, 0]], points[triangles[:, 2]] - points[triangles[:, 0]])
 
@@ -407,7 +441,7 @@ def check_symmetry(h):
     return Result("symmetry", worst <= 1.0, worst, "largest mirror difference %.2f %% IOD (%s)" % (worst, which or "-"))
 
 
-CHECKS = (check_smile, check_mouth_open, check_surprise, check_anger, check_disgust, check_blink, check_still,
+CHECKS = (check_smile, check_mouth_open, check_surprise, check_anger, check_disgust, check_blink, check_still, check_eyes_still,
           check_no_flip)
 
 

@@ -156,9 +156,26 @@ Points rows(const Points& all, const std::vector<int>& idx) {
   return p;
 }
 
+// Whether a part lies in the eyeball as its sclera and iris do: a third or
+// more of its vertices inside the sphere, half within 1.05 of its radius.
+// Why: on half the ICT identities the sclera or the iris bulges past the
+// fitted eye patch's sphere by more than a tenth (to 1.11-1.19 of its
+// radius: the cornea; their own centres lie 0.2-0.3 radii off the patch's),
+// so they were taken for parts lying on the skin and followed it: a blink
+// dragged the eyeball's front along by up to 16 % IOD, and it showed
+// through the closed lids (ICT 7200: 80 of its vertices). Lash cards and
+// shells along the lid margins lie outside.
+bool lies_in_eyeball(const Mesh& mesh, const std::vector<int>& part, const Eyelid& lid) {
+  std::vector<double> r;
+  for (int v : part) r.push_back((mesh.vertices.row(v).transpose() - lid.centre).norm() / lid.radius);
+  const auto inside = std::count_if(r.begin(), r.end(), [](double x) { return x < 1.0; });
+  return !r.empty() && 3 * inside >= static_cast<long>(r.size()) && median(r) <= 1.05;
+}
+
 // The eyeball: the largest sphere-like part (radius 0.3-0.9 of the corner
 // distance) centred near where the corners put the eye; with it every part
-// inside that sphere (iris, cornea, lens). Sphere-like is either modelled on
+// inside that sphere (iris, cornea, lens) or lying mostly in it
+// (lies_in_eyeball). Sphere-like is either modelled on
 // a sphere (RMS misfit under 2 % of the radius: ICT's 24-vertex eye patch,
 // whose sphere the lids were tuned to) or round at least a hemisphere
 // (concentration <= 0.6) within 15 %: a scan's noise (ICT's eyeballs
@@ -199,7 +216,7 @@ void place_eyeball(Eyelid& lid, const Mesh& mesh, const std::vector<std::vector<
     if (parts[k].empty() || skin[parts[k].front()]) continue;
     bool inside = true;
     for (int v : parts[k]) inside &= (mesh.vertices.row(v).transpose() - lid.centre).norm() <= reach;
-    if (inside || k == fitted) lid.eyeball_parts.push_back(static_cast<int>(k));
+    if (inside || k == fitted || lies_in_eyeball(mesh, parts[k], lid)) lid.eyeball_parts.push_back(static_cast<int>(k));
   }
 }
 
@@ -1004,7 +1021,10 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
   blink(x, lid, 1.0);
   if (!(eyelid_gap(x, lid) > most_gap)) return;
   const Points before = x;
-  auto [movable, tris] = mendable(lid, mesh, topo, skin);
+  // (not a structured binding: lambdas below capture both, which C++17 does not allow)
+  std::pair<std::vector<char>, std::vector<Eigen::Vector3i>> mend = mendable(lid, mesh, topo, skin);
+  std::vector<char>& movable = mend.first;
+  const std::vector<Eigen::Vector3i>& tris = mend.second;
   std::unordered_set<int> rim;  // by representative
   for (const auto* r : {&lid.upper_rim, &lid.lower_rim})
     for (int v : *r) rim.insert(topo.representative[v]);

@@ -165,6 +165,53 @@ TEST(Eyelids, PivotIsTheEyeballAndTheRimsBoundTheOpening) {
   for (int v : lid.vertices) EXPECT_TRUE(e.skin[v]);  // the eyeball never moves
 }
 
+// The triangles of `m` whose centroid's direction from the origin has z
+// above `z`, as a mesh of their own.
+Mesh front_cap(const Mesh& m, double z) {
+  std::vector<Vec3> v;
+  std::vector<Eigen::Vector3i> t;
+  std::map<int, int> index;
+  for (Eigen::Index i = 0; i < m.triangles.rows(); ++i) {
+    const Eigen::Vector3i c = m.triangles.row(i).transpose();
+    if (((vertex(m, c[0]) + vertex(m, c[1]) + vertex(m, c[2])) / 3).normalized().z() <= z) continue;
+    Eigen::Vector3i out;
+    for (int k = 0; k < 3; ++k) {
+      const auto [it, added] = index.emplace(c[k], static_cast<int>(v.size()));
+      if (added) v.push_back(vertex(m, c[k]));
+      out[k] = it->second;
+    }
+    t.push_back(out);
+  }
+  return make_mesh(v, t);
+}
+
+TEST(Eyelids, AnEyeballBulgingPastTheFittedSphereIsStillTheEye) {
+  // A sclera centred a fifth of the radius in front of the fitted eyeball
+  // (reaching 1.15 radii out, as ICT's scleras and irises reach 1.11-1.19
+  // past its eye patch's sphere) is the eye too, and never moves; a cap in
+  // front of it (an occlusion shell) is not. The rig keeps the eye's parts
+  // still; other parts lying on the skin follow it.
+  const Eye plain = eye();
+  Eye e = plain;
+  const int sclera_first = static_cast<int>(e.mesh.vertices.rows());
+  e.mesh = combine(e.mesh, icosphere(0.95, 3, Vec3(0, 0, 0.2)));
+  const int cap_first = static_cast<int>(e.mesh.vertices.rows());
+  Mesh cap = front_cap(icosphere(1.05, 3), 0.8);
+  cap.vertices.col(2) *= 1.08;  // (a shell, not modelled on a sphere)
+  e.mesh = combine(e.mesh, cap);
+  e.topo = build_topology(e.mesh, 1e-9);
+  e.skin = largest_part_mask(e.mesh, e.topo);
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  EXPECT_NEAR(lid.radius, 1.0, 1e-3);  // (the fitted eyeball is still the pivot)
+  const auto has = [&](int v) {
+    return std::count(lid.eyeball_parts.begin(), lid.eyeball_parts.end(), e.topo.part[v]) > 0;
+  };
+  EXPECT_TRUE(has(e.eyeball_first));
+  EXPECT_TRUE(has(sclera_first));
+  EXPECT_FALSE(has(cap_first));
+  for (int v : lid.vertices) EXPECT_TRUE(e.skin[v]);  // (the rig keeps the eye's parts still, not following the lids)
+}
+
 TEST(Eyelids, AFullBlinkClosesTheEyeWithoutEnteringTheEyeball) {
   const Eye e = eye();
   const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
