@@ -281,15 +281,21 @@ def far_vertices(h):
     return h.skin & ((q[:, 2] < back) | on_ear | (q[:, 1] < chin))
 
 
+def most_moved(h, mask):
+    """The most any `mask` vertex moves in a preset (% IOD), and that preset."""
+    worst, which = 0.0, ""
+    for name in h.presets:
+        m = 100.0 * np.linalg.norm(h.pose(name)[mask] - h.rest[mask], axis=1).max() / h.iod
+        if m > worst:
+            worst, which = m, name
+    return worst, which
+
+
 def check_still(h):
     far = far_vertices(h)
     if not far.any():
         return Result("still", True, 0.0, "no vertices far from the face")
-    worst, which = 0.0, ""
-    for name in h.presets:
-        m = 100.0 * np.linalg.norm(h.pose(name)[far] - h.rest[far], axis=1).max() / h.iod
-        if m > worst:
-            worst, which = m, name
+    worst, which = most_moved(h, far)
     return Result("still", worst < 0.1, worst, "%d far vertices, most moved %.3f %% IOD (%s)" % (
         int(far.sum()), worst, which or "-"))
 
@@ -316,11 +322,7 @@ def check_eyes_still(h):
     eyes = eyeball_vertices(h)
     if not eyes.any():
         return Result("eyes_still", True, 0.0, "no eyeball parts")
-    worst, which = 0.0, ""
-    for name in h.presets:
-        m = 100.0 * np.linalg.norm(h.pose(name)[eyes] - h.rest[eyes], axis=1).max() / h.iod
-        if m > worst:
-            worst, which = m, name
+    worst, which = most_moved(h, eyes)
     return Result("eyes_still", worst == 0.0, worst, "%d eyeball vertices, most moved %.3f %% IOD (%s)" % (
         int(eyes.sum()), worst, which or "-"))
 
