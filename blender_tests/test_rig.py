@@ -149,7 +149,9 @@ class SharedHeadsRigTest(unittest.TestCase):
         # The closed lids' mend stopped short at the inner corner, held to a
         # closed eye, and 5 (7301) and 6 (7822) triangles stayed turned over;
         # it may open the eye a little now, and the rims meet again after.
-        for obj, _ in helpers.ict_textured_heads((7301, 7822)):
+        # 7320 folded one at the outer corner until the corners were closed
+        # too where the closed lid still folds.
+        for obj, _ in helpers.ict_textured_heads((7301, 7320, 7822)):
             check_head(self, obj)
 
     def test_noisy_identities_close_their_eyes(self):

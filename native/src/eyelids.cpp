@@ -87,7 +87,8 @@ Chart chart(const Vec3& p, const Eyelid& lid, const HeadFrame& f) {
 struct RimGap {
   double gap, s;
   int vertex;
-  bool upper;  // on the upper rim
+  bool upper;     // on the upper rim
+  bool measured;  // where eyelid_gap measures
 };
 
 // 1 at t <= 0, 0 at t >= 1, a raised cosine between (no kink where it ends).
@@ -982,19 +983,36 @@ Vec3 rim_point(const Points& x, const std::vector<std::pair<double, int>>& rim, 
 }
 
 
-// The gap between the rims at each rim vertex where eyelid_gap measures:
-// from one rim's polyline to the other's at the vertex's place along the
-// axis. Across the opening only, its corners left out: there the rims
-// already meet (round the caruncle they run up and down, and "across" has
-// no meaning).
+// The rim's point at s, where beyond its ends the other rim runs on: there
+// it runs on to the other rim's end (where the opening's corner is).
+Vec3 closing_point(const Points& x, const std::vector<std::pair<double, int>>& rim,
+                   const std::vector<std::pair<double, int>>& other, double s) {
+  for (const bool first : {true, false}) {
+    const auto& end = first ? rim.front() : rim.back();
+    const auto& far = first ? other.front() : other.back();
+    if (first ? (s < end.first && far.first < end.first) : (s > end.first && far.first > end.first)) {
+      const double t = (s - end.first) / (far.first - end.first);
+      return ((1 - t) * x.row(end.second) + t * x.row(far.second)).transpose();
+    }
+  }
+  return rim_point(x, rim, s);
+}
+
+// The gap between the rims at each rim vertex: from the vertex to the other
+// rim's polyline at its place along the axis (closing_point). eyelid_gap
+// measures across the opening only, its corners left out: there the rims
+// already meet on a fine mesh (round the caruncle they run up and down, and
+// "across" has no meaning).
 std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
   std::vector<RimGap> out;
   if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return out;
   const auto upper = along_axis(x, lid.upper_rim, lid), lower = along_axis(x, lid.lower_rim, lid);
   const std::pair<double, double> span = rims_span(x, lid);
-  for (const auto* rim : {&upper, &lower})
+  for (const auto* rim : {&upper, &lower}) {
+    const auto& other = rim == &upper ? lower : upper;
     for (const auto& [s, v] : *rim)
-      if (measured(s, span)) out.push_back({(rim_point(x, upper, s) - rim_point(x, lower, s)).norm(), s, v, rim == &upper});
+      out.push_back({(x.row(v).transpose() - closing_point(x, other, *rim, s)).norm(), s, v, rim == &upper, measured(s, span)});
+  }
   return out;
 }
 
@@ -1004,8 +1022,11 @@ std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
 // turns triangles over they are mended (untangle_triangles: the lid's skin
 // and the skin round it, the other rim vertices by up to kMeetGive). Kept
 // where it narrows the gaps (the widest no wider, their excess over
-// most_gap less) and turns no more over; then the next widest, each tried
-// once after every change.
+// most_gap less, eyelid_gap no wider than most_gap or than it was) and
+// turns no more over; then the next widest, each tried once after every
+// change. First across the opening (where eyelid_gap measures); then, where
+// the closed lid still turns triangles over, at the corners too (beyond its
+// end a rim runs on to the other rim's end: closing_point).
 // Why: the rims meet on one line, but each rim's polyline runs straight
 // between its own vertices. With a few vertices a rim (decimated ICT heads:
 // 4-12), one rim's edges sag 1.1-1.5 % IOD inside the curve the other's
@@ -1013,31 +1034,45 @@ std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
 // ends are two vertices a fifth of the eyeball's radius apart), the rim
 // running up to it is left open 2-2.5 % IOD well inside the span. On clean
 // ICT heads the rims round the inner corner left 7318, 7821 and 7822 open
-// 1.0-1.5 % IOD.
+// 1.0-1.5 % IOD. The corners: ICT 7314 and 7320 kept 1-2 triangles turned
+// over at a corner, which closing it mends; closing every head's corners
+// (ICT's stay open 2-3.5 % IOD there) turned 1-3 triangles over on the way
+// to closed on 7 of the 24 heads of the noise table (7004-7008, 7102,
+// MakeHuman).
 void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                const EyelidOptions& o, double most_gap) {
   if (lid.vertices.empty()) return;
   Points x = mesh.vertices;
   blink(x, lid, 1.0);
-  if (!(eyelid_gap(x, lid) > most_gap)) return;
   const Points before = x;
   // (not a structured binding: lambdas below capture both, which C++17 does not allow)
   std::pair<std::vector<char>, std::vector<Eigen::Vector3i>> mend = mendable(lid, mesh, topo, skin);
   std::vector<char>& movable = mend.first;
-  const std::vector<Eigen::Vector3i>& tris = mend.second;
+  std::vector<Eigen::Vector3i>& tris = mend.second;
   std::unordered_set<int> rim;  // by representative
   for (const auto* r : {&lid.upper_rim, &lid.lower_rim})
     for (int v : *r) rim.insert(topo.representative[v]);
+  // (the rims' ends need not be lid vertices, nor next to one: their triangles count too)
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i c = welded_triangle(mesh, topo, t);
+    if (c[0] != c[1] && c[1] != c[2] && c[0] != c[2] && !(movable[c[0]] || movable[c[1]] || movable[c[2]]) &&
+        (rim.count(c[0]) || rim.count(c[1]) || rim.count(c[2])))
+      tris.push_back(c);
+  }
+  for (int r : rim) movable[r] = skin[r];
   auto folds = [&](const Points& at) {
     return std::count_if(tris.begin(), tris.end(), [&](const Eigen::Vector3i& t) { return faces_back(mesh.vertices, at, t); });
   };
   struct Score {
-    double widest = 0, excess = 0;
+    double widest = 0, excess = 0;  // over the gaps looked at
+    double measured = 0;            // eyelid_gap
   };
-  auto score = [&](const Points& at) {
+  auto score = [&](const Points& at, bool whole) {
     Score out;
-    for (const RimGap& g : rim_gaps(at, lid))
-      out.widest = std::max(out.widest, g.gap), out.excess += std::max(0.0, g.gap - most_gap);
+    for (const RimGap& g : rim_gaps(at, lid)) {
+      if (g.measured) out.measured = std::max(out.measured, g.gap);
+      if (whole || g.measured) out.widest = std::max(out.widest, g.gap), out.excess += std::max(0.0, g.gap - most_gap);
+    }
     return out;
   };
   Points moved;  // (the closed lid with one rim vertex moved: the other rims give from there)
@@ -1052,43 +1087,54 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
   };
   const double limit = lid_limit(lid, o);
   long folded = folds(x);
-  Score now = score(x);
-  std::unordered_set<int> tried;
-  for (size_t moves = 0; now.widest > most_gap && moves < 2 * rim.size();) {
-    std::optional<RimGap> pick;
-    for (const RimGap& g : rim_gaps(x, lid))
-      if (g.gap > most_gap && !tried.count(topo.representative[g.vertex]) && (!pick || g.gap > pick->gap)) pick = g;
-    if (!pick) break;
-    const int r = topo.representative[pick->vertex];
-    tried.insert(r);
-    const auto other = along_axis(x, pick->upper ? lid.lower_rim : lid.upper_rim, lid);
-    const double least = std::min((mesh.vertices.row(r).transpose() - lid.centre).norm(), limit);
-    const Vec3 onto = rim_point(x, other, pick->s);
-    // (all the way, else half: where the skin cannot give that much)
-    for (double share : {1.0, 0.5}) {
-      Points trial = x;
-      const Vec3 to = (1 - share) * x.row(r).transpose() + share * onto;
-      trial.row(r) = (lid.centre + kept_out(lid, to - lid.centre, least)).transpose();
-      Score then = score(trial);
-      if (then.widest > now.widest || then.excess >= now.excess) continue;
-      // (the skin round it, the other rim vertices a little, give where that turns a triangle over)
-      if (folds(trial) > folded) {
-        moved = trial;
-        const char keep = movable[r];
-        movable[r] = 0;
-        untangle_triangles(trial, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
-        movable[r] = keep;
-        then = score(trial);
-        if (then.widest > now.widest || then.excess >= now.excess) continue;
+  // Across the opening first; then, where the closed lid still turns
+  // triangles over, the corners too, keeping what the first closed.
+  for (const bool whole : {false, true}) {
+    if (whole && folded == 0) break;
+    Score now = score(x, whole);
+    auto better = [&](const Score& then) {
+      return then.widest <= now.widest && then.excess < now.excess && then.measured <= std::max(most_gap, now.measured);
+    };
+    std::unordered_set<int> tried;
+    for (size_t moves = 0; now.widest > most_gap && moves < 2 * rim.size();) {
+      std::optional<RimGap> pick;
+      for (const RimGap& g : rim_gaps(x, lid))
+        if ((whole || g.measured) && g.gap > most_gap && !tried.count(topo.representative[g.vertex]) &&
+            (!pick || g.gap > pick->gap))
+          pick = g;
+      if (!pick) break;
+      const int r = topo.representative[pick->vertex];
+      tried.insert(r);
+      const auto own = along_axis(x, pick->upper ? lid.upper_rim : lid.lower_rim, lid);
+      const auto other = along_axis(x, pick->upper ? lid.lower_rim : lid.upper_rim, lid);
+      const Vec3 onto = closing_point(x, other, own, pick->s);
+      const double least = std::min((mesh.vertices.row(r).transpose() - lid.centre).norm(), limit);
+      // (all the way, else half: where the skin cannot give that much)
+      for (double share : {1.0, 0.5}) {
+        Points trial = x;
+        const Vec3 to = (1 - share) * x.row(r).transpose() + share * onto;
+        trial.row(r) = (lid.centre + kept_out(lid, to - lid.centre, least)).transpose();
+        Score then = score(trial, whole);
+        if (!better(then)) continue;
+        // (the skin round it, the other rim vertices a little, give where that turns a triangle over)
+        if (folds(trial) > folded) {
+          moved = trial;
+          const char keep = movable[r];
+          movable[r] = 0;
+          untangle_triangles(trial, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
+          movable[r] = keep;
+          then = score(trial, whole);
+          if (!better(then)) continue;
+        }
+        const long folded_then = folds(trial);
+        if (folded_then > folded) continue;
+        x = std::move(trial);
+        now = then;
+        folded = folded_then;
+        tried.clear();
+        ++moves;
+        break;
       }
-      const long folded_then = folds(trial);
-      if (folded_then > folded) continue;
-      x = std::move(trial);
-      now = then;
-      folded = folded_then;
-      tried.clear();
-      ++moves;
-      break;
     }
   }
   adopt_closed(lid, mesh, topo, before, x);
@@ -1425,7 +1471,8 @@ void blink_over(Points& x, const Points& rest, const Eyelid& lid, double amount)
 
 double eyelid_gap(const Points& x, const Eyelid& lid) {
   double gap = 0;
-  for (const RimGap& g : rim_gaps(x, lid)) gap = std::max(gap, g.gap);
+  for (const RimGap& g : rim_gaps(x, lid))
+    if (g.measured) gap = std::max(gap, g.gap);
   return gap;
 }
 
