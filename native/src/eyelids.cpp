@@ -61,6 +61,18 @@ constexpr double kMendOpens = 1.5;
 // rim vertices give this share of the eyeball's radius (0.015: 2 failing
 // checks left on 12 heads decimated to a third; 0.03 and 0.06: none).
 constexpr double kMeetGive = 0.03;
+// meet_rims mends what moving a rim vertex turns over at most kMeetMends
+// times a lid, and no more once kMeetStuck of those mends left triangles
+// turned over, and tries at most kMeetTries times a rim vertex. Each mend
+// sweeps the lid's skin up to mend_rounds times; on a fuzzed mesh of 204
+// vertices none ever came untangled, and its lids took 4 s (15 under ASan)
+// with no limit, 0.04 s (10 under ASan, libFuzzer's limit) with only the
+// first and last, 0.009 s (1.4 under ASan) with all three. Of
+// the mends on 48 clean ICT heads, 24 decimated ones and 72 noisy ones
+// (1-10 a lid), 2 left triangles turned over, each the only one in its lid.
+constexpr int kMeetMends = 40;
+constexpr int kMeetStuck = 2;
+constexpr size_t kMeetTries = 4;
 // The mend may take lid skin to this share of the radius off the eyeball,
 // inside the clearance the blink keeps (EyelidOptions::lid_clearance): ICT
 // 7008's outer corner lies pressed onto the eyeball, and 3 triangles there
@@ -1087,6 +1099,7 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
   };
   const double limit = lid_limit(lid, o);
   long folded = folds(x);
+  int mends = 0, stuck = 0;
   // Across the opening first; then, where the closed lid still turns
   // triangles over, the corners too, keeping what the first closed.
   for (const bool whole : {false, true}) {
@@ -1096,7 +1109,10 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
       return then.widest <= now.widest && then.excess < now.excess && then.measured <= std::max(most_gap, now.measured);
     };
     std::unordered_set<int> tried;
-    for (size_t moves = 0; now.widest > most_gap && moves < 2 * rim.size();) {
+    // (each vertex tried again after every change, but kMeetTries a rim vertex in all)
+    const size_t most_tries = kMeetTries * rim.size();
+    size_t tries = 0;
+    for (size_t moves = 0; now.widest > most_gap && moves < 2 * rim.size() && tries < most_tries; ++tries) {
       std::optional<RimGap> pick;
       for (const RimGap& g : rim_gaps(x, lid))
         if ((whole || g.measured) && g.gap > most_gap && !tried.count(topo.representative[g.vertex]) &&
@@ -1116,12 +1132,16 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
         trial.row(r) = (lid.centre + kept_out(lid, to - lid.centre, least)).transpose();
         Score then = score(trial, whole);
         if (!better(then)) continue;
-        // (the skin round it, the other rim vertices a little, give where that turns a triangle over)
+        // (the skin round it, the other rim vertices a little, give where that
+        // turns triangles over, within the budget)
         if (folds(trial) > folded) {
+          if (mends == kMeetMends || stuck == kMeetStuck) continue;
+          ++mends;
           moved = trial;
           const char keep = movable[r];
           movable[r] = 0;
-          untangle_triangles(trial, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
+          const UntangleOptions mending{UntangleOptions{}.least_area, o.mend_rounds};
+          if (untangle_triangles(trial, mesh.vertices, tris, movable, constrain, mending) > 0) ++stuck;
           movable[r] = keep;
           then = score(trial, whole);
           if (!better(then)) continue;
