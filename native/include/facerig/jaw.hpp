@@ -37,10 +37,15 @@ struct JawOptions {
   // Where opening the jaw by up to unfold_angle (radians; checked in
   // unfold_steps even steps) turns a triangle over, the weights are evened
   // out round it, for up to unfold_rounds rounds (even_out_jaw_folds). The
-  // presets open up to 15 degrees, ARKit's jawOpen 20.
+  // presets open up to 15 degrees, ARKit's jawOpen 20. Steps of 2.5
+  // degrees: a sliver may turn over at small angles only (ICT 7208's inside
+  // the mouth corner at 4-5, in fear and viseme U, not at 8.3 or more, the
+  // steps there were). ICT 7216's lip slivers (a short edge whose two ends'
+  // weights differ by 0.01) took 22 rounds; with 20 two of them turned over
+  // in every preset that opens the jaw (40: about twice that).
   double unfold_angle = 25 * M_PI / 180;
-  int unfold_steps = 3;
-  int unfold_rounds = 20;
+  int unfold_steps = 10;
+  int unfold_rounds = 40;
 };
 
 struct JawRig {
@@ -75,8 +80,7 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
 // Why: inside the mouth corners ICT's skin has slivers (0.004-0.07 high for
 // 1 long; 7301, 7405, 7704, 7806): any weight that varies along one turns it
 // over. Evening out a sliver's corners once only moved the fold to its
-// neighbours; ring by ring, the neighbours even out too. (7208's sliver
-// folds at 5 degrees and still does.)
+// neighbours; ring by ring, the neighbours even out too.
 int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, const std::vector<double>& angles,
                        int rounds);
 
