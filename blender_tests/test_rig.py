@@ -20,8 +20,6 @@ import rig_checks  # noqa: E402
 # Checks a head does not meet yet, each with the bound it must still keep
 # (so a regression fails) and why. Everything else must pass outright.
 KNOWN_SHORTFALLS = {
-    # One triangle turns over in viseme U (lips pushed forward).
-    ("ict_7514_0.obj", "no_flip"): (1, "triangle folded in viseme_U"),
     # One by the inner eye corner in eyeSquintLeft (orbicularis oculi over a fifth of a blink).
     ("ict_7216_0.obj", "arkit_no_flip"): (1, "triangle folded in eyeSquintLeft"),
 }
@@ -128,6 +126,9 @@ class SharedHeadsRigTest(unittest.TestCase):
         # forward as the nose, so the frame looked 22 degrees down; 7614:
         # the right eye stayed open 1.5 % IOD at the inner corner; 7503: its
         # right eye 1.22 % IOD where the meeting line bends round the caruncle.
+        # 7514 also folded a triangle in viseme U (orbicularis oris with the
+        # jaw at 4 degrees) until the muscles were unfolded with the jaw
+        # turning their skin after them.
         for obj, _ in helpers.ict_textured_heads((7306, 7408, 7503, 7514, 7614)):
             check_head(self, obj)
 

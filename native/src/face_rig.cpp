@@ -130,8 +130,10 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
   if (mirror.found)
     rig.notes.push_back("the skin is mirror-symmetric: landmark pairs averaged with their mirror images, the frame "
                         "put on the mirror plane");
-  rig.muscles = build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr, o.expressions);
+  // (the jaw first: it turns the muscles' skin after them where an expression opens it)
   rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw);
+  rig.muscles =
+      build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr, o.expressions, &rig.jaw);
   const int rounds = o.smoothing_rounds >= 0
                          ? o.smoothing_rounds
                          : smoothing_rounds(bending_correlation(mesh, topo, vertex_normals(mesh, topo)), NoiseOptions{});

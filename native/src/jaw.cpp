@@ -17,12 +17,6 @@ Vec3 landmark_or(const Landmarks& l, Landmark k, const Vec3& estimate, const std
   return estimate;
 }
 
-// p turned by `angle` about the jaw's hinge axis. (turn_jaw is evaluate's
-// loop: written as AngleAxis * vector in a helper, evaluate ran 10 % slower.)
-inline Vec3 turned(const JawRig& jaw, const Vec3& p, double angle) {
-  return jaw.hinge_R + Eigen::AngleAxisd(angle, jaw.axis).toRotationMatrix() * (p - jaw.hinge_R);
-}
-
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3 - 2 * x);
@@ -146,13 +140,11 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
       jaw.weights.push_back(weight);
     }
   }
-  std::vector<double> angles;
-  for (int k = 1; k <= o.unfold_steps; ++k) angles.push_back(o.unfold_angle * k / o.unfold_steps);
-  even_out_jaw_folds(jaw, mesh, topo, angles, o.unfold_rounds);
+  even_out_jaw_folds(jaw, mesh, topo, o.unfold_angle, o.unfold_steps, o.unfold_rounds);
   return jaw;
 }
 
-int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, const std::vector<double>& angles,
+int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, double most_angle, int steps,
                         int rounds) {
   const int n = topo.vertex_count();
   std::vector<double> weight(static_cast<size_t>(n), 0.0);  // by representative
@@ -172,14 +164,52 @@ int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, cons
   std::vector<int> moving;
   for (int v = 0; v < n; ++v)
     if (on_reached[topo.representative[v]]) moving.push_back(v);
-  std::vector<Points> at(angles.size(), mesh.vertices);
+  const size_t n_steps = static_cast<size_t>(std::max(steps, 0));
+  std::vector<Points> at(n_steps, mesh.vertices);
+  // Each vertex is turned again, and its triangles tested again, only when
+  // its weight changed: a round evens out a few rings round the folds, and
+  // turning and testing everything at every step, every round, put 25 ms on
+  // a noisy ICT head's rig. The steps' turns follow from the first's by the
+  // angle-sum rule (Rodrigues' formula): one sine and cosine a vertex.
+  std::vector<double> turned_at(static_cast<size_t>(n), std::nan(""));
+  auto turn = [&](int v, double w) {
+    const Vec3 u = mesh.vertices.row(v).transpose() - jaw.hinge_R;
+    const Vec3 across = jaw.axis.cross(u), along = jaw.axis * jaw.axis.dot(u);
+    const double step = w * most_angle / static_cast<double>(n_steps);
+    const double c1 = std::cos(step), s1 = std::sin(step);
+    double c = c1, s = s1;
+    for (size_t k = 0; k < n_steps; ++k) {
+      at[k].row(v) = (jaw.hinge_R + u * c + across * s + along * (1 - c)).transpose();
+      const double next_c = c * c1 - s * s1;
+      s = s * c1 + c * s1;
+      c = next_c;
+    }
+  };
+  std::vector<int> reached_index(static_cast<size_t>(mesh.triangles.rows()), -1);
+  for (size_t i = 0; i < reached.size(); ++i) reached_index[static_cast<size_t>(reached[i])] = static_cast<int>(i);
+  std::vector<Vec3> rest_normal(reached.size());
+  for (size_t i = 0; i < reached.size(); ++i) rest_normal[i] = triangle_normal(mesh.vertices, mesh.triangles.row(reached[i]).transpose());
+  std::vector<char> stale(reached.size(), 1), folds(reached.size(), 0);
   auto folded = [&](const std::vector<double>& w) {
-    for (size_t a = 0; a < angles.size(); ++a)
-      for (int v : moving)
-        at[a].row(v) = turned(jaw, mesh.vertices.row(v).transpose(), w[topo.representative[v]] * angles[a]).transpose();
+    for (int v : moving) {
+      const int r = topo.representative[v];
+      if (w[r] == turned_at[static_cast<size_t>(v)]) continue;
+      turned_at[static_cast<size_t>(v)] = w[r];
+      turn(v, w[r]);
+      for (int k = topo.face_offsets[r]; k < topo.face_offsets[r + 1]; ++k)
+        if (const int i = reached_index[static_cast<size_t>(topo.faces[k])]; i >= 0) stale[static_cast<size_t>(i)] = 1;
+    }
     std::vector<Eigen::Index> out;
-    for (Eigen::Index t : reached)
-      if (std::any_of(at.begin(), at.end(), [&](const Points& x) { return turned_over(mesh, x, t); })) out.push_back(t);
+    for (size_t i = 0; i < reached.size(); ++i) {
+      if (stale[i]) {
+        const Vec3& before = rest_normal[i];
+        folds[i] = before.squaredNorm() > 0 && std::any_of(at.begin(), at.end(), [&](const Points& x) {
+                     return before.dot(triangle_normal(x, mesh.triangles.row(reached[i]).transpose())) <= 0;
+                   });
+        stale[i] = 0;
+      }
+      if (folds[i]) out.push_back(reached[i]);
+    }
     return out;
   };
   const std::vector<double> first = weight;
@@ -203,13 +233,21 @@ int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, cons
   return static_cast<int>(fewest);
 }
 
+JawTurn::JawTurn(const JawRig& jaw, int vertex_count, double angle)
+    : hinge_(jaw.hinge_R), slot_(static_cast<size_t>(vertex_count), -1) {
+  for (size_t i = 0; i < jaw.vertices.size(); ++i) {
+    slot_[static_cast<size_t>(jaw.vertices[i])] = static_cast<int>(turn_.size());
+    turn_.push_back(Eigen::AngleAxisd(jaw.weights[i] * angle, jaw.axis).toRotationMatrix());
+  }
+}
+
 void turn_jaw(Points& x, const JawRig& jaw, double angle) {
   if (angle == 0) return;
   // Opening turns the chin down: about the axis R -> L, a positive turn
   // takes the front (up x axis) downwards.
   for (size_t i = 0; i < jaw.vertices.size(); ++i) {
     const int v = jaw.vertices[i];
-    x.row(v) = turned(jaw, x.row(v).transpose(), jaw.weights[i] * angle).transpose();
+    x.row(v) = jaw_turned(jaw, x.row(v).transpose(), jaw.weights[i] * angle).transpose();
   }
 }
 

@@ -107,13 +107,14 @@ std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices) 
   return out;
 }
 
+Vec3 triangle_normal(const Points& x, const Eigen::Vector3i& c) {
+  const Vec3 a = x.row(c[0]).transpose();
+  return (x.row(c[1]).transpose() - a).cross(x.row(c[2]).transpose() - a);
+}
+
 bool faces_back(const Points& rest, const Points& x, const Eigen::Vector3i& c) {
-  auto normal = [&](const Points& p) {
-    const Vec3 a = p.row(c[0]).transpose();
-    return Vec3((p.row(c[1]).transpose() - a).cross(p.row(c[2]).transpose() - a));
-  };
-  const Vec3 before = normal(rest);
-  return before.squaredNorm() > 0 && before.dot(normal(x)) <= 0;
+  const Vec3 before = triangle_normal(rest, c);
+  return before.squaredNorm() > 0 && before.dot(triangle_normal(x, c)) <= 0;
 }
 
 bool turned_over(const Mesh& mesh, const Points& x, Eigen::Index t) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <map>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -87,6 +89,7 @@ struct Together {
   std::vector<MuscleField*> fields;
   std::vector<double> contractions;
   size_t held = 0;
+  double jaw = 0;  // radians: the expression opens the jaw too
 };
 
 MuscleField* named(std::vector<MuscleField>& fields, const std::string& name) {
@@ -125,7 +128,10 @@ std::vector<Together> pairs_together(std::vector<MuscleField>& fields) {
 
 // Each expression's muscles (MuscleRig::together), the ones it contracts
 // most held: the expression's own mover stays, its helpers give way where
-// their sum folds the skin. On ICT 7000-7011 decimated to a third and to a
+// their sum folds the skin. With the jaw's angle, where the expression
+// opens it (a single muscle too): the jaw turns the muscles' skin after
+// them, and a triangle that neither folds alone can fold so (ICT 7514's
+// viseme U: orbicularis oris with the jaw at 4 degrees). On ICT 7000-7011 decimated to a third and to a
 // seventh of their faces (large triangles across the cheeks) the zygomatic
 // major with the zygomatic minor folded 1-2 cheek triangles in a smile on 6
 // of the 24, though neither does alone (and fear or disgust 1 on 3 more);
@@ -140,13 +146,15 @@ std::vector<Together> expressions_together(std::vector<MuscleField>& fields, con
     std::stable_sort(used.begin(), used.end(),
                      [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
     Together t;
+    for (const auto& [name, value] : p.controls)
+      if (name == kJawControl) t.jaw += jaw_radians(value);
     for (const auto& [value, f] : used) {
       t.fields.push_back(f);
       t.contractions.push_back(value);
       if (std::abs(value) == std::abs(used.front().first)) ++t.held;
     }
     if (t.held == used.size()) t.held = 0;  // (no helpers: all of them give way alike)
-    if (t.fields.size() >= 2) sets.push_back(std::move(t));
+    if (t.fields.size() >= 2 || (t.jaw != 0 && !t.fields.empty())) sets.push_back(std::move(t));
   }
   return sets;
 }
@@ -159,9 +167,9 @@ std::vector<Together> expressions_together(std::vector<MuscleField>& fields, con
 // the vertices it reaches.
 class FoldTest {
  public:
-  FoldTest(const Mesh& mesh, const Topology& topo, const std::vector<MuscleField>& fields)
+  FoldTest(const Mesh& mesh, const Topology& topo, const std::vector<MuscleField>& fields, const JawRig* jaw)
       : mesh_(mesh), x_(mesh.vertices), seen_(static_cast<size_t>(mesh.triangles.rows()), 0),
-        rest_normal_(static_cast<size_t>(mesh.triangles.rows())) {
+        rest_normal_(static_cast<size_t>(mesh.triangles.rows())), jaw_(jaw) {
     for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) rest_normal_[static_cast<size_t>(t)] = normal(mesh.vertices, t);
     for (const MuscleField& f : fields) {
       std::vector<int>& list = triangles_[&f];
@@ -190,10 +198,14 @@ class FoldTest {
           reached_.push_back(tri);
         }
     }
-    // (as turned_over, with the rest normals worked out once)
+    // (as turned_over, with the rest normals worked out once; with the jaw,
+    // what it turns over on its own is not the muscles')
+    const JawOpened* opened = jaw_ && t.jaw != 0 ? &jaw_opened(t.jaw) : nullptr;
     const bool any = std::any_of(reached_.begin(), reached_.end(), [&](int tri) {
       const Vec3& before = rest_normal_[static_cast<size_t>(tri)];
-      return before.squaredNorm() > 0 && before.dot(normal(x_, tri)) <= 0;
+      if (!(before.squaredNorm() > 0)) return false;
+      if (!opened) return before.dot(normal(x_, tri)) <= 0;
+      return !opened->folds_alone(tri) && before.dot(turned_normal(x_, tri, opened->turn)) <= 0;
     });
     for (const MuscleField* f : t.fields)
       for (int v : f->vertices) x_.row(v) = mesh_.vertices.row(v);
@@ -205,6 +217,35 @@ class FoldTest {
     const Vec3 a = x.row(mesh_.triangles(t, 0)).transpose();
     return (x.row(mesh_.triangles(t, 1)).transpose() - a).cross(x.row(mesh_.triangles(t, 2)).transpose() - a);
   }
+  // The normal with the jaw turned after x.
+  Vec3 turned_normal(const Points& x, Eigen::Index t, const JawTurn& turn) const {
+    Vec3 c[3];
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh_.triangles(t, k);
+      c[k] = turn(v, x.row(v).transpose());
+    }
+    return (c[1] - c[0]).cross(c[2] - c[0]);
+  }
+
+  // The jaw opened by one angle, and what that alone turns over (worked out
+  // once a triangle and angle: the expressions share a few angles).
+  struct JawOpened {
+    const FoldTest& test;
+    JawTurn turn;
+    mutable std::vector<signed char> alone;  // by triangle: -1 not yet known
+    bool folds_alone(int t) const {
+      signed char& a = alone[static_cast<size_t>(t)];
+      if (a < 0) a = test.rest_normal_[static_cast<size_t>(t)].dot(test.turned_normal(test.mesh_.vertices, t, turn)) <= 0;
+      return a != 0;
+    }
+  };
+  const JawOpened& jaw_opened(double angle) {
+    auto found = opened_.find(angle);
+    if (found != opened_.end()) return found->second;
+    JawOpened o{*this, JawTurn(*jaw_, static_cast<int>(mesh_.vertices.rows()), angle),
+                std::vector<signed char>(static_cast<size_t>(mesh_.triangles.rows()), -1)};
+    return opened_.emplace(angle, std::move(o)).first->second;
+  }
 
   const Mesh& mesh_;
   Points x_;
@@ -213,6 +254,8 @@ class FoldTest {
   std::unordered_map<const MuscleField*, std::vector<int>> triangles_;
   unsigned stamp_ = 0;
   std::vector<int> reached_;
+  const JawRig* jaw_;
+  std::map<double, JawOpened> opened_;
 };
 
 // The sets unfolded one by one, pass after pass until a pass eases nothing
@@ -221,7 +264,7 @@ class FoldTest {
 // pair with the alaeque nasi then folded a triangle by the nose wing, and in
 // the other order the side pairs folded 7709's again.
 void unfold_together(const std::vector<Together>& sets, const std::vector<MuscleField>& fields, const Mesh& mesh,
-                     const Topology& topo) {
+                     const Topology& topo, const JawRig* jaw) {
   // A set runs again only when another has eased one of its fields since
   // it last ran (each field's version counts its easings).
   std::unordered_map<const MuscleField*, int> version;
@@ -231,7 +274,7 @@ void unfold_together(const std::vector<Together>& sets, const std::vector<Muscle
     return out;
   };
   std::vector<std::vector<int>> ran(sets.size());
-  FoldTest test(mesh, topo, fields);
+  FoldTest test(mesh, topo, fields, jaw);
   for (int pass = 0; pass < kPairPasses; ++pass) {
     bool eased = false;
     for (size_t i = 0; i < sets.size(); ++i) {
@@ -240,7 +283,13 @@ void unfold_together(const std::vector<Together>& sets, const std::vector<Muscle
       if (test.folds(t)) {
         std::vector<std::vector<Vec3>> before;
         for (const MuscleField* f : t.fields) before.push_back(f->displacement);
-        unfold_fields(t.fields, t.contractions, mesh, topo, kUnfoldRounds, t.held);
+        std::optional<JawTurn> turn;
+        AfterFields then;
+        if (jaw && t.jaw != 0) {
+          turn.emplace(*jaw, topo.vertex_count(), t.jaw);
+          then = [&turn](int v, const Vec3& p) { return (*turn)(v, p); };
+        }
+        unfold_fields(t.fields, t.contractions, mesh, topo, kUnfoldRounds, t.held, then);
         for (size_t m = 0; m < t.fields.size(); ++m)
           if (t.fields[m]->displacement != before[m]) ++version[t.fields[m]], eased = true;
       }
@@ -251,8 +300,9 @@ void unfold_together(const std::vector<Together>& sets, const std::vector<Muscle
 }
 
 // Each expression's controls that name a muscle, by the muscle's own name:
-// a name without a side stands for both sides; the jaw, the blinks and names
-// of no muscle drop out.
+// a name without a side stands for both sides; and its jaw angle (the jaw
+// turns the muscles' skin after them). The blinks and names of no muscle
+// drop out, and an expression without muscles.
 std::vector<Preset> muscles_of(const std::vector<Preset>& expressions, const FaceMuscles& muscles) {
   std::vector<std::string> names;
   for (const LinearMuscle& m : muscles.linear) names.push_back(m.name);
@@ -267,12 +317,16 @@ std::vector<Preset> muscles_of(const std::vector<Preset>& expressions, const Fac
         if (n == name) return void(v += value);
       p.controls.emplace_back(name, value);
     };
+    double jaw = 0;
     for (const auto& [control, value] : e.controls) {
       add(control, value);
       add(control + "_L", value);
       add(control + "_R", value);
+      if (control == kJawControl) jaw += value;
     }
-    if (!p.controls.empty()) out.push_back(std::move(p));
+    if (p.controls.empty()) continue;
+    if (jaw != 0) p.controls.emplace_back(kJawControl, jaw);
+    out.push_back(std::move(p));
   }
   return out;
 }
@@ -281,7 +335,7 @@ std::vector<Preset> muscles_of(const std::vector<Preset>& expressions, const Fac
 
 MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                            const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror,
-                           const std::vector<Preset>& expressions) {
+                           const std::vector<Preset>& expressions, const JawRig* jaw) {
   MuscleRig rig;
   rig.muscles = place_face_muscles(landmarks, frame);
   // The muscle's ends onto the skin: placed from landmarks alone they float
@@ -311,19 +365,20 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
   }
   if (mirror) mirror_right_from_left(rig.muscles.linear, *mirror);
   rig.together = muscles_of(expressions, rig.muscles);
-  rig.fields = muscle_fields(mesh, topo, skin, rig.muscles, rig.together);
+  rig.fields = muscle_fields(mesh, topo, skin, rig.muscles, rig.together, jaw);
   return rig;
 }
 
 std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                                       const FaceMuscles& muscles, const std::vector<Preset>& together) {
+                                       const FaceMuscles& muscles, const std::vector<Preset>& together,
+                                       const JawRig* jaw) {
   std::vector<MuscleField> fields;
   for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
   for (MuscleField& f : fields) unfold_field(f, mesh, topo, kUnfoldRounds);
   std::vector<Together> sets = pairs_together(fields);
   for (Together& t : expressions_together(fields, together)) sets.push_back(std::move(t));
-  unfold_together(sets, fields, mesh, topo);
+  unfold_together(sets, fields, mesh, topo, jaw);
   return fields;
 }
 

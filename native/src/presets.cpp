@@ -51,8 +51,8 @@ const Preset* find_preset(const std::vector<Preset>& presets, const std::string&
 
 void add_control(Pose& pose, const FaceRig& rig, const std::string& name, double value) {
   pose.contractions.resize(rig.muscles.fields.size(), 0.0);
-  if (name == "jaw") {
-    pose.jaw += value * M_PI / 180.0;
+  if (name == kJawControl) {
+    pose.jaw += jaw_radians(value);
   } else if (name == "blink") {
     pose.blink_L += value;
     pose.blink_R += value;

@@ -109,9 +109,12 @@ std::string rig_to_json(const FaceRig& rig) {
   // (arrays, in order: the unfolding goes set by set, muscle by muscle)
   Json together = Json::array();
   for (const Preset& p : rig.muscles.together) {
-    Json contracted = Json::array();
-    for (const auto& [name, value] : p.controls) contracted.push_back({name, value});
-    together.push_back({{"expression", p.name}, {"muscles", contracted}});
+    Json contracted = Json::array(), set = {{"expression", p.name}};
+    for (const auto& [name, value] : p.controls)
+      if (name == kJawControl) set["jaw"] = value;
+      else contracted.push_back({name, value});
+    set["muscles"] = contracted;
+    together.push_back(set);
   }
   j["muscles_together"] = together;
   const JawRig& jaw = rig.jaw;
@@ -192,6 +195,7 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
       Preset p;
       p.name = t.at("expression").get<std::string>();
       for (const Json& c : t.at("muscles")) p.controls.emplace_back(c.at(0).get<std::string>(), c.at(1).get<double>());
+      if (t.contains("jaw")) p.controls.emplace_back(kJawControl, t.at("jaw").get<double>());
       rig.muscles.together.push_back(std::move(p));
     }
     const Json& jaw = j.at("jaw");
@@ -225,7 +229,7 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
   }
   const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
   rig.muscles.fields =
-      muscle_fields(mesh, topo, skin_of_frame(mesh, topo, rig.frame), rig.muscles.muscles, rig.muscles.together);
+      muscle_fields(mesh, topo, skin_of_frame(mesh, topo, rig.frame), rig.muscles.muscles, rig.muscles.together, &rig.jaw);
   return rig;
 }
 

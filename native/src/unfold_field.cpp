@@ -31,7 +31,7 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, con
 }
 
 int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<double>& contractions, const Mesh& mesh,
-                  const Topology& topo, int rounds, size_t held) {
+                  const Topology& topo, int rounds, size_t held, const AfterFields& then) {
   // Displacements by representative (copies of one position share them),
   // in slots: slot[r] is r's place in reps, -1 off every field; own[m][s]
   // is field m's displacement there (zero where m does not reach: `reaches`).
@@ -64,23 +64,28 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<dou
         listed[topo.faces[k]] = 1;
         reached.push_back(topo.faces[k]);
       }
-  auto corner = [&](int t, int k, bool posed) {
+  enum class At { rest, then_alone, posed };
+  auto corner = [&](int t, int k, At at) {
     const int v = mesh.triangles(t, k);
     Vec3 p = mesh.vertices.row(v).transpose();
     const int s = slot[topo.representative[v]];
-    if (posed && s >= 0) p += total[static_cast<size_t>(s)];
-    return p;
+    if (at == At::posed && s >= 0) p += total[static_cast<size_t>(s)];
+    return at != At::rest && then ? then(v, p) : p;
   };
-  auto normal = [&](int t, bool posed) {
-    const Vec3 a = corner(t, 0, posed);
-    return Vec3((corner(t, 1, posed) - a).cross(corner(t, 2, posed) - a));
+  auto normal = [&](int t, At at) {
+    const Vec3 a = corner(t, 0, at);
+    return Vec3((corner(t, 1, at) - a).cross(corner(t, 2, at) - a));
   };
   std::vector<Vec3> before(reached.size());
-  for (size_t i = 0; i < reached.size(); ++i) before[i] = normal(reached[i], false);
+  for (size_t i = 0; i < reached.size(); ++i) before[i] = normal(reached[i], At::rest);
+  // (what `then` turns over on its own stays out of it: a zero rest normal does)
+  if (then)
+    for (size_t i = 0; i < reached.size(); ++i)
+      if (before[i].dot(normal(reached[i], At::then_alone)) <= 0) before[i] = Vec3::Zero();
   auto folded = [&] {
     std::vector<int> out;
     for (size_t i = 0; i < reached.size(); ++i)
-      if (before[i].squaredNorm() > 0 && before[i].dot(normal(reached[i], true)) <= 0) out.push_back(reached[i]);
+      if (before[i].squaredNorm() > 0 && before[i].dot(normal(reached[i], At::posed)) <= 0) out.push_back(reached[i]);
     return out;
   };
   std::vector<int> folds = folded();

@@ -166,14 +166,14 @@ TEST(Jaw, WhereTheTurnFoldsATriangleTheWeightsAreEvenedOutRoundIt) {
     jaw.vertices.push_back(v);
     jaw.weights.push_back(v == spike ? 0.8 : 0.5);
   }
-  const std::vector<double> angles{0.1, 0.2, 0.35};
+  const std::vector<double> angles{0.1, 0.2, 0.3};
   auto folds = [&](const JawRig& j) {
     int most = 0;
     for (double a : angles) most = std::max(most, turned_over_count(shelf, pose_jaw(shelf.vertices, j, a)));
     return most;
   };
   ASSERT_GT(folds(jaw), 0);
-  EXPECT_EQ(even_out_jaw_folds(jaw, shelf, topo, angles, 20), 0);
+  EXPECT_EQ(even_out_jaw_folds(jaw, shelf, topo, 0.3, 3, 20), 0);
   EXPECT_EQ(folds(jaw), 0);
   // Only the spike and the rings round it changed.
   const auto w = weight_of(jaw);

@@ -164,6 +164,56 @@ TEST(UnfoldField, BesideAHeldFieldThatNearlyFoldsTheOthersGiveWayToNothing) {
   EXPECT_EQ(a.displacement, a_before.displacement);
 }
 
+// What the fields then go through, as the jaw turns the skin after the
+// muscles: every vertex within 0.5 of the centre moves by -share * its rest x.
+AfterFields squeeze_after(const Mesh& mesh, double share) {
+  return [&mesh, share](int v, const Vec3& p) {
+    const Vec3 rest = mesh.vertices.row(v).transpose();
+    return rest.norm() < 0.5 ? Vec3(p - Vec3(share * rest.x(), 0, 0)) : p;
+  };
+}
+
+// The triangles the field then `then` turn over.
+int folds_after(const Mesh& mesh, const MuscleField& f, const AfterFields& then) {
+  Points x = mesh.vertices;
+  for (size_t i = 0; i < f.vertices.size(); ++i) x.row(f.vertices[i]) += f.displacement[i].transpose();
+  for (Eigen::Index v = 0; v < x.rows(); ++v) x.row(v) = then(static_cast<int>(v), x.row(v).transpose()).transpose();
+  return turned_over_count(mesh, x);
+}
+
+TEST(UnfoldField, MendsAFieldThatFoldsOnlyWithWhatComesAfter) {
+  // The field squeezes x by 0.7, what comes after by 0.4 more: neither
+  // folds alone, together they do, and the field gives way.
+  const Mesh grid = flat_grid(21, 1.0);
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField f = field_on(grid, 0.6, [](const Vec3& p) { return Vec3(-0.7 * p.x(), 0, 0); });
+  const AfterFields then = squeeze_after(grid, 0.4), nothing = [](int, const Vec3& p) { return p; };
+  ASSERT_EQ(folds(grid, f), 0);
+  ASSERT_EQ(folds_after(grid, MuscleField{}, then), 0);
+  ASSERT_GT(folds_after(grid, f, then), 20);
+  const MuscleField before = f;
+  EXPECT_EQ(unfold_fields({&f}, {1.0}, grid, topo, 30, 0, then), 0);
+  EXPECT_EQ(folds_after(grid, f, then), 0);
+  EXPECT_EQ(f.vertices, before.vertices);
+  // (without it the field folds nothing and stays as it was)
+  MuscleField g = before;
+  EXPECT_EQ(unfold_fields({&g}, {1.0}, grid, topo, 30, 0, nothing), 0);
+  EXPECT_EQ(g.displacement, before.displacement);
+}
+
+TEST(UnfoldField, LeavesWhatComesAfterToFoldOnItsOwn) {
+  // What comes after squeezes x by 1.5 and folds on its own; the field,
+  // a gentle squeeze, adds no fold of its own, so it stays as it is.
+  const Mesh grid = flat_grid(21, 1.0);
+  const Topology topo = build_topology(grid, 1e-9);
+  MuscleField f = field_on(grid, 0.3, [](const Vec3& p) { return Vec3(0, 0.05 * (0.3 - p.norm()), 0); });
+  const AfterFields then = squeeze_after(grid, 1.5);
+  ASSERT_GT(folds_after(grid, MuscleField{}, then), 20);
+  const MuscleField before = f;
+  EXPECT_EQ(unfold_fields({&f}, {1.0}, grid, topo, 30, 0, then), 0);
+  EXPECT_EQ(f.displacement, before.displacement);
+}
+
 TEST(UnfoldField, NeverLeavesMoreFoldsThanItFound) {
   // Scrambled fields, given too few rounds to mend them: easing can fold
   // triangles beside the ones it eases, but what comes back folds no more

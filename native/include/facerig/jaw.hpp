@@ -3,6 +3,7 @@
 // hinges, acting on the skin below the mouth and the chin with weights that
 // grow from the hinges to the lower lip, and on the lower teeth, gums and
 // tongue rigidly.
+#include <Eigen/Geometry>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -69,8 +70,8 @@ struct JawRig {
 JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& landmarks,
                  const HeadFrame& frame, const JawOptions& options = {});
 
-// Where opening the jaw by any of `angles` (radians) turns a triangle of
-// `mesh` over, its corners take their mean weight (a vertex in several such
+// Where opening the jaw by any of `steps` even steps up to `most_angle`
+// (radians) turns a triangle of `mesh` over, its corners take their mean weight (a vertex in several such
 // triangles the mean of what they ask: it turns as one piece); again, until
 // none turns over or `rounds` run out, keeping the round with the fewest.
 // Each round evens out one more ring round a fold. Copies welded by `topo`
@@ -81,8 +82,34 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
 // 1 long; 7301, 7405, 7704, 7806): any weight that varies along one turns it
 // over. Evening out a sliver's corners once only moved the fold to its
 // neighbours; ring by ring, the neighbours even out too.
-int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, const std::vector<double>& angles,
+int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, double most_angle, int steps,
                        int rounds);
+
+// p turned by `angle` radians (a vertex's weight times the jaw's angle)
+// about the jaw's hinge axis. (Inline: written as AngleAxis * vector in a
+// function of its own, evaluate ran 10 % slower.)
+inline Vec3 jaw_turned(const JawRig& jaw, const Vec3& p, double angle) {
+  return jaw.hinge_R + Eigen::AngleAxisd(angle, jaw.axis).toRotationMatrix() * (p - jaw.hinge_R);
+}
+
+// The jaw opened by one angle (radians), each vertex's turn worked out
+// once: where the same opening is applied to many positions (the muscles
+// unfolded with the jaw after them), the sines and cosines took 6 % of
+// building ICT's rig, turned one by one.
+class JawTurn {
+ public:
+  JawTurn(const JawRig& jaw, int vertex_count, double angle);
+  // Where vertex v at p ends up.
+  Vec3 operator()(int v, const Vec3& p) const {
+    const int k = slot_[static_cast<size_t>(v)];
+    return k < 0 ? p : Vec3(hinge_ + turn_[static_cast<size_t>(k)] * (p - hinge_));
+  }
+
+ private:
+  Vec3 hinge_;
+  std::vector<int> slot_;  // by vertex: its turn, -1 off the jaw
+  std::vector<Eigen::Matrix3d> turn_;
+};
 
 // The rest positions with the jaw opened by `angle` radians (positive opens:
 // the chin goes down and back), each vertex turned by weight * angle about the axis.

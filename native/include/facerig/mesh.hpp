@@ -36,6 +36,9 @@ struct Mesh {
 // The positions of the given vertices (for point queries such as SpatialGrid).
 std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices);
 
+// The triangle with corners c (rows of x): its normal, twice its area long.
+Vec3 triangle_normal(const Points& x, const Eigen::Vector3i& c);
+
 // Whether the triangle with corners c (rows of `rest` and `x`), not
 // degenerate at rest, faces the other way at x, or has no area there.
 bool faces_back(const Points& rest, const Points& x, const Eigen::Vector3i& c);

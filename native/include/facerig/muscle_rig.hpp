@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "facerig/face_muscles.hpp"
+#include "facerig/jaw.hpp"
 #include "facerig/mirror_landmarks.hpp"
 #include "facerig/preset.hpp"
 
@@ -11,8 +12,9 @@ namespace facerig {
 struct MuscleRig {
   FaceMuscles muscles;
   std::vector<MuscleField> fields;  // the linear muscles', then the sphincters', in FaceMuscles' order
-  // The muscles each expression contracts, by their own names (sided), that
-  // the fields were unfolded for together (muscle_fields).
+  // The muscles each expression contracts, by their own names (sided), and
+  // its jaw angle ("jaw", degrees, where it opens the jaw), that the fields
+  // were unfolded for together (muscle_fields).
   std::vector<Preset> together;
 };
 
@@ -21,12 +23,13 @@ struct MuscleRig {
 // other parts do not follow the muscles). With `mirror` (a skin that is its
 // own mirror image across it) every right muscle is the mirror image of its
 // left partner, ends and all. `expressions` (a presets table: any controls)
-// are the ones the fields must pose without folds; their controls that name
-// muscles become `together` (a name without a side for both sides).
+// are the ones the fields must pose without folds, with `jaw` turning the
+// skin after them where they open it; their controls that name muscles,
+// and the jaw's, become `together` (a name without a side for both sides).
 // Throws InputError as place_face_muscles does.
 MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                            const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror = nullptr,
-                           const std::vector<Preset>& expressions = {});
+                           const std::vector<Preset>& expressions = {}, const JawRig* jaw = nullptr);
 
 // The fields of muscles already placed (read back from a rig file, edited by
 // hand) over the skin vertices, in FaceMuscles' order, each unfolded
@@ -36,8 +39,12 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
 // partners whose fields meet, nor each set of muscles in `together` (sided
 // names and contractions, as MuscleRig::together) contracted as it says:
 // there the muscles it contracts most stay, the others give way
-// (unfold_fields). The jaw and the lids are not part of this.
+// (unfold_fields), and where a set opens the jaw ("jaw" in `together`) and
+// there is a `jaw`, it turns their skin after them (a triangle the jaw turns
+// over on its own is the jaw's: even_out_jaw_folds). The lids are not part
+// of this.
 std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
-                                       const FaceMuscles& muscles, const std::vector<Preset>& together = {});
+                                       const FaceMuscles& muscles, const std::vector<Preset>& together = {},
+                                       const JawRig* jaw = nullptr);
 
 }  // namespace facerig

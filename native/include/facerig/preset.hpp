@@ -1,6 +1,7 @@
 #pragma once
 // One expression as data: a named set of controls (presets.hpp reads a
 // table of them; the rig is built to pose them without folds).
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,5 +16,9 @@ struct Preset {
   std::string about;  // what it is for, one line (optional in the file)
   std::vector<std::pair<std::string, double>> controls;
 };
+
+inline constexpr const char* kJawControl = "jaw";
+// The jaw control's value (degrees) as the jaw's angle (radians).
+inline double jaw_radians(double degrees) { return degrees * M_PI / 180.0; }
 
 }  // namespace facerig

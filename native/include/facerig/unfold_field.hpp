@@ -1,5 +1,6 @@
 #pragma once
 // A muscle's field made gentle enough that it never turns a triangle over.
+#include <functional>
 #include <vector>
 
 #include "facerig/mesh.hpp"
@@ -45,8 +46,16 @@ int unfold_field(MuscleField& field, const Mesh& mesh, const Topology& topo, int
 // where they must, leaves no fold of the pair's.
 int unfold_fields(const std::vector<MuscleField*>& fields, const Mesh& mesh, const Topology& topo, int rounds,
                   size_t held = 0);
-// The same for the fields contracted by `contractions` (one each) together.
+
+// Where the fields move a vertex to p, `then(vertex, p)` is where it ends up
+// (the jaw turning after the muscles, as evaluate does); every vertex of a
+// triangle the fields reach goes through it, moved or not.
+using AfterFields = std::function<Vec3(int, const Vec3&)>;
+
+// The same for the fields contracted by `contractions` (one each) together,
+// and then moved by `then` when there is one. A triangle that `then` alone
+// turns over (the fields at rest) is not theirs to mend and is left out.
 int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<double>& contractions, const Mesh& mesh,
-                  const Topology& topo, int rounds, size_t held = 0);
+                  const Topology& topo, int rounds, size_t held = 0, const AfterFields& then = nullptr);
 
 }  // namespace facerig
