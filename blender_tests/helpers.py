@@ -133,10 +133,12 @@ def decimated(path, ratio):
 
 
 def native_rig(rest, triangles, detection):
-    """The native rig built as the add-on builds it (made to pose the
-    add-on's presets without folds), to compare the Blender rig with."""
+    """The native rig built as the add-on builds it by default (made to
+    pose the add-on's presets and ARKit shapes without folds), to compare
+    the Blender rig with."""
     from facerig import data_files, native
-    return native.get().build_rig(rest, triangles, detection, presets=data_files.read_text("presets.json"))
+    tables = data_files.rig_tables(data_files.read_text("presets.json"), True)
+    return native.get().build_rig(rest, triangles, detection, presets=tables)
 
 
 def import_obj(path):

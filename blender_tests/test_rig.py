@@ -28,7 +28,7 @@ def check_head(test, path, symmetric=False, jitter=0.0, seed=1, with_blink=True,
     """Every check passes (with_blink: a blink on top of each expression too;
     with_arkit: every ARKit shape the add-on keys, eyeWide and eyeSquint's
     partial blink among them, folds nothing)."""
-    head = rig_checks.Head(path, jitter=jitter, seed=seed)
+    head = rig_checks.Head(path, jitter=jitter, seed=seed, arkit=with_arkit)
     for r in rig_checks.run_checks(head, symmetric, with_blink, with_arkit):
         with test.subTest(head=head.name, check=r.check):
             known = KNOWN_SHORTFALLS.get((head.name, r.check))
@@ -86,6 +86,24 @@ class SampleHeadRigTest(unittest.TestCase):
                                   "-o", posed], capture_output=True, text=True)
             self.assertEqual(bad.returncode, 1)
             self.assertIn("no control named 'no_such'", bad.stderr)
+
+    def test_the_rig_is_made_for_every_table_given(self):
+        # The module takes a list of tables, the CLI --presets again and
+        # again; the rig file lists each table's expressions it unfolded.
+        def unfolded_for(doc):
+            return {t["expression"] for t in doc["muscles_together"]}
+        plain = unfolded_for(json.loads(rig_checks.Head(self.obj).rig.to_json()))
+        both = unfolded_for(json.loads(rig_checks.Head(self.obj, arkit=True).rig.to_json()))
+        self.assertIn("smile", plain)
+        self.assertNotIn("mouthStretchRight", plain)
+        self.assertTrue(plain < both)
+        self.assertIn("mouthStretchRight", both)
+        with tempfile.TemporaryDirectory() as tmp:
+            rig_path = os.path.join(tmp, "rig.json")
+            subprocess.run([helpers.FACERIG_CLI, "rig", self.obj, "-o", rig_path, "--presets", rig_checks.PRESETS,
+                            "--presets", rig_checks.ARKIT], check=True, capture_output=True)
+            with open(rig_path) as f:
+                self.assertEqual(unfolded_for(json.load(f)), both)
 
     def test_user_data_is_not_touched_and_bad_arguments_are_refused(self):
         head = rig_checks.Head(self.obj)
@@ -156,6 +174,15 @@ class SharedHeadsRigTest(unittest.TestCase):
         # turned over at 4-5 degrees only (fear, visemes), which the jaw's
         # unfolding did not look at (8.3 degrees and up).
         for obj, _ in helpers.ict_textured_heads((7208, 7216)):
+            check_head(self, obj)
+
+    def test_an_identity_whose_arkit_mouth_shapes_folded_passes(self):
+        # 7423's mouthStretchRight (risorius with a little depressor anguli
+        # oris) folded 1-3 triangles while the rig was built for the presets
+        # alone; built for the ARKit shapes too, mouthFrownRight (the
+        # depressor alone) folded 10, eased for the stretch and never tested
+        # alone again. Each muscle alone is tested again once eased.
+        for obj, _ in helpers.ict_textured_heads((7423,)):
             check_head(self, obj)
 
     def test_identities_whose_inner_corners_folded_pass(self):

@@ -24,7 +24,8 @@ inter-ocular distance (IOD, outer eye corners):
   blink_during (only with --with-blink) every expression with a full blink
                on top still closes the lids (<= 1 % IOD) and folds nothing
   arkit_no_flip (only with --with-arkit) no skin triangle turns over in any
-               of native/data/arkit.json's shapes (the add-on's ARKit keys)
+               of native/data/arkit.json's shapes (the add-on's ARKit keys;
+               the rig is then built for them too, as the add-on builds it)
   blink_way    (only with --with-blink-way) no skin triangle turns over on
                the way: both eyes blinked by 0.05, 0.1, ... 0.95
   symmetry     (only with --symmetric, for a mirror-symmetric head such as
@@ -50,6 +51,7 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 PRESETS = os.path.join(REPO, "native", "data", "presets.json")
+ARKIT = os.path.join(REPO, "native", "data", "arkit.json")
 SYMMETRIC_PRESETS = ("smile", "surprise", "anger", "fear", "sadness", "disgust", "blink", "mouth_open")
 
 
@@ -78,7 +80,7 @@ def jittered(vertices, share, seed):
 class Head:
     """A head with its landmarks and rig: everything the checks look at."""
 
-    def __init__(self, path, presets_path=PRESETS, jitter=0.0, seed=1):
+    def __init__(self, path, presets_path=PRESETS, jitter=0.0, seed=1, arkit=False):
         fn = native()
         m = fn.read_obj(path, load_images=True)
         self.name = os.path.basename(path)
@@ -88,8 +90,13 @@ class Head:
                                              triangle_materials=m["triangle_material"], images=m.get("images"))
         with open(presets_path) as f:
             presets_text = f.read()
-        # (the rig is made to pose the presets checked here without folds)
-        self.rig = fn.build_rig(self.rest, self.triangles, self.detection, presets=presets_text)
+        # (the rig is made to pose the presets checked here without folds, and
+        # with arkit the ARKit shapes, as the add-on does when it keys them)
+        tables = [presets_text]
+        if arkit:
+            with open(ARKIT) as f:
+                tables.append(f.read())
+        self.rig = fn.build_rig(self.rest, self.triangles, self.detection, presets=tables)
         fields = fn.surface_fields(self.rest, self.triangles)
         self.part = fields["part"]
         self.skin = self.part == np.bincount(self.part).argmax()
@@ -355,8 +362,6 @@ def check_no_flip(h):
     return flip_result("no_flip", h, ((name, h.pose(name)) for name in h.presets))
 
 
-ARKIT = os.path.join(REPO, "native", "data", "arkit.json")
-
 
 def check_arkit_no_flip(h):
     """(--with-arkit, not one of the issue's checks) No skin triangle turns
@@ -509,7 +514,7 @@ def main(argv=None):
     failed, report = 0, []
     for path in paths:
         try:
-            head = Head(path, args.presets, args.jitter, args.seed)
+            head = Head(path, args.presets, args.jitter, args.seed, arkit=args.with_arkit)
             name, results = head.name, run_checks(head, args.symmetric, args.with_blink, args.with_arkit, args.with_blink_way)
         except native().InputError as e:
             # a head the rig refuses is a failure of its own; the others still run

@@ -240,8 +240,9 @@ def _build(obj, o, detection, scene, progress, timings):
     presets_text = _presets_text(o["presets"])
     presets = _presets(module, presets_text)
     try:
-        # (the muscles are made to pose these presets without folds)
-        native_rig = module.build_rig(rest, triangles, detection, presets=presets_text)
+        # (the muscles are made to pose these presets, and the ARKit shapes it keys, without folds)
+        native_rig = module.build_rig(rest, triangles, detection,
+                                      presets=data_files.rig_tables(presets_text, o["arkit_shapes"]))
     except module.InputError as e:
         raise FaceRigError("'%s': %s" % (obj.name, e)) from None
     fields = module.surface_fields(rest, triangles) if o["pictures"] else None

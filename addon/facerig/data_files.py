@@ -33,3 +33,11 @@ def path(name):
 def read_text(name):
     with open(path(name), encoding="utf-8") as f:
         return f.read()
+
+
+def rig_tables(presets_text, arkit_shapes):
+    """The expression tables the muscles are made to pose without folds:
+    the presets, and arkit.json's shapes when the rig keys them (unfolded
+    for the presets alone, ICT 7423's mouthStretchRight folded 1-3
+    triangles, and 2 decimated heads' smile or frown 1)."""
+    return [presets_text] + ([read_text("arkit.json")] if arkit_shapes else [])

@@ -2,7 +2,8 @@
 // eyelids, followers) and posing it with evaluate, on the Lee Perry-Smith
 // scan (8.8k vertices) and the ICT head (26.7k). Landmarks are detected once,
 // outside the timed loop; the rig is made to pose the shipped presets without
-// folds, as the CLI and the add-on make it. Targets (issue 4): build <= 10 ms on the scan;
+// folds, as the CLI makes it (WithArkit: and the ARKit shapes, as the add-on
+// makes it when it keys them, its default). Targets (issue 4): build <= 10 ms on the scan;
 // evaluate >= 2000 poses/s on the scan, >= 1000 on ICT, one core.
 #include <benchmark/benchmark.h>
 
@@ -15,9 +16,12 @@
 namespace facerig {
 namespace {
 
-RigOptions shipped_options() {
+RigOptions shipped_options(bool arkit = false) {
   RigOptions o;
   o.expressions = load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/presets.json");
+  if (arkit)
+    for (Preset& p : load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/arkit.json"))
+      o.expressions.push_back(std::move(p));
   return o;
 }
 
@@ -48,10 +52,10 @@ const Prepared* prepared(const std::string& relative, double noise = 0) {
   return slot->mesh ? slot.get() : nullptr;
 }
 
-void build_on(benchmark::State& state, const std::string& head, double noise = 0) {
+void build_on(benchmark::State& state, const std::string& head, double noise = 0, bool arkit = false) {
   const Prepared* p = prepared(head, noise);
   if (!require(state, p ? p->mesh : nullptr, head)) return;
-  const RigOptions options = shipped_options();
+  const RigOptions options = shipped_options(arkit);
   for (auto _ : state)
     benchmark::DoNotOptimize(build_face_rig(*p->mesh, p->detection, options));
 }
@@ -73,6 +77,10 @@ void BM_Scan_BuildRig(benchmark::State& state) { build_on(state, kScan); }
 BENCHMARK(BM_Scan_BuildRig)->Unit(benchmark::kMillisecond);
 void BM_Ict_BuildRig(benchmark::State& state) { build_on(state, kIct); }
 BENCHMARK(BM_Ict_BuildRig)->Unit(benchmark::kMillisecond);
+void BM_Scan_BuildRigWithArkit(benchmark::State& state) { build_on(state, kScan, 0, true); }
+BENCHMARK(BM_Scan_BuildRigWithArkit)->Unit(benchmark::kMillisecond);
+void BM_Ict_BuildRigWithArkit(benchmark::State& state) { build_on(state, kIct, 0, true); }
+BENCHMARK(BM_Ict_BuildRigWithArkit)->Unit(benchmark::kMillisecond);
 // ICT neutral with noise of a twentieth of its median edge (3e-4 of its
 // size): the eye openings are found on a copy smoothed by 10 rounds.
 void BM_IctNoisy_BuildRig(benchmark::State& state) { build_on(state, kIct, 3e-4); }

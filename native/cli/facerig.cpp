@@ -34,10 +34,11 @@ constexpr const char* kUsage =
     "  train-texture  fit the lip and brow colour models to labelled heads; LABELS is an image in\n"
     "           the texture's UV space (red = lips, green = brows) or JSON {\"lips\": [vertex...], \"brows\": [...]}\n"
     "       facerig rig MESH.obj -o RIG.json [--up x,y,z] [--front x,y,z] [--texture-models M.json]\n"
-    "                   [--presets P.json]\n"
+    "                   [--presets P.json]...\n"
     "  rig      detect the landmarks and build the muscle rig: every muscle with its parameters, the jaw's\n"
     "           axis and weights, the eyelids' pivots and turns (JSON; edit it and pose with it); the\n"
-    "           muscles are made to pose P.json's expressions (default: the shipped table) without folds\n"
+    "           muscles are made to pose the expressions of every P.json given (default: the shipped\n"
+    "           table; name native/data/arkit.json too for its ARKit shapes) without folds\n"
     "       facerig pose MESH.obj --rig RIG.json [--presets P.json] [--expression NAME[=WEIGHT]]...\n"
     "                    [--set CONTROL=VALUE]... -o POSED.obj\n"
     "  pose     pose the head with its rig and write it as OBJ (everything but the positions kept);\n"
@@ -127,15 +128,17 @@ int detect(const std::vector<std::string>& args) {
 
 int rig(const std::vector<std::string>& args) {
   facerig::DetectOptions options;
-  std::string presets_path = FACERIG_PRESETS_FILE;
+  std::vector<std::string> presets_paths;
   const Command c = parse_command("rig", args, [&](const std::string& a, auto& value) {
     if (a != "--presets") return detect_flag(a, value, options);
-    presets_path = value();
+    presets_paths.push_back(value());
     return true;
   });
+  if (presets_paths.empty()) presets_paths.push_back(FACERIG_PRESETS_FILE);
   const facerig::Mesh mesh = facerig::read_obj(c.mesh_path);
   facerig::RigOptions rig_options;
-  rig_options.expressions = facerig::load_presets(presets_path);
+  for (const std::string& path : presets_paths)
+    for (facerig::Preset& p : facerig::load_presets(path)) rig_options.expressions.push_back(std::move(p));
   const facerig::Detection d = facerig::detect_landmarks(mesh, options, textures_of(mesh));
   const facerig::FaceRig r = facerig::build_face_rig(mesh, d, rig_options);
   for (const std::string& n : r.notes) std::cerr << "facerig: note: " << n << "\n";

@@ -2,6 +2,7 @@
 // arrays in, plain dicts and numpy arrays out, the same JSON shape as the CLI.
 #include <algorithm>
 #include <type_traits>
+#include <variant>
 
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -240,7 +241,7 @@ Points points_of(const DoubleArray& a, const char* what) {
 
 // The rig of a head from a detect_landmarks result (its landmarks and frame).
 FaceRig build_rig(const DoubleArray& vertices, const IntArray& triangles, const py::dict& detection,
-                  const std::optional<std::string>& presets) {
+                  const std::optional<std::variant<std::string, std::vector<std::string>>>& presets) {
   const Mesh mesh = mesh_from_arrays(vertices, triangles, std::nullopt);
   validate(mesh);
   const auto [l, f] = detection_from_dict(detection);
@@ -249,7 +250,11 @@ FaceRig build_rig(const DoubleArray& vertices, const IntArray& triangles, const 
     const py::dict noise = detection["noise"].cast<py::dict>();
     if (noise.contains("smoothing_rounds")) options.smoothing_rounds = noise["smoothing_rounds"].cast<int>();
   }
-  if (presets) options.expressions = parse_presets(*presets);
+  if (presets) {
+    const auto* one = std::get_if<std::string>(&*presets);
+    for (const std::string& text : one ? std::vector<std::string>{*one} : std::get<std::vector<std::string>>(*presets))
+      for (Preset& p : parse_presets(text)) options.expressions.push_back(std::move(p));
+  }
   return build_face_rig(mesh, l, f, options);
 }
 
@@ -436,8 +441,8 @@ PYBIND11_MODULE(facerig_native, m) {
   m.def("build_rig", &build_rig, py::arg("vertices"), py::arg("triangles"), py::arg("detection"),
         py::arg("presets") = py::none(),
         "The FaceRig of a head from a detect_landmarks result (its landmarks, frame and noise). `presets`: a\n"
-        "presets table's JSON text (native/data/presets.json's format) whose expressions the muscles are made\n"
-        "to pose without folds (None: each muscle on its own and the built-in pairs only).");
+        "presets table's JSON text (native/data/presets.json's format), or a list of them, whose expressions the\n"
+        "muscles are made to pose without folds (None: each muscle on its own and the built-in pairs only).");
   m.def("rig_from_json", &rig_from_json_text, py::arg("text"), py::arg("vertices"), py::arg("triangles"),
         "A FaceRig read back from its JSON text (muscle fields worked out again from their parameters).");
   m.def("parse_presets", &presets_of, py::arg("text"),

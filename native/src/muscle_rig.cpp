@@ -378,6 +378,9 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
   for (MuscleField& f : fields) unfold_field(f, mesh, topo, kUnfoldRounds);
   std::vector<Together> sets = pairs_together(fields);
   for (Together& t : expressions_together(fields, together)) sets.push_back(std::move(t));
+  // (each alone again, once another set has eased it: eased for ICT 7423's
+  // mouthStretchRight, its depressor anguli oris folded 10 triangles alone)
+  for (MuscleField& f : fields) sets.push_back({{&f}, {1.0}, 0});
   unfold_together(sets, fields, mesh, topo, jaw);
   return fields;
 }

@@ -39,10 +39,10 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
 // partners whose fields meet, nor each set of muscles in `together` (sided
 // names and contractions, as MuscleRig::together) contracted as it says:
 // there the muscles it contracts most stay, the others give way
-// (unfold_fields), and where a set opens the jaw ("jaw" in `together`) and
-// there is a `jaw`, it turns their skin after them (a triangle the jaw turns
-// over on its own is the jaw's: even_out_jaw_folds). The lids are not part
-// of this.
+// (unfold_fields), and each muscle so eased is again made to fold nothing
+// alone. Where a set opens the jaw ("jaw" in `together`) and there is a
+// `jaw`, it turns their skin after them (a triangle the jaw turns over on
+// its own is the jaw's: even_out_jaw_folds). The lids are not part of this.
 std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                                        const FaceMuscles& muscles, const std::vector<Preset>& together = {},
                                        const JawRig* jaw = nullptr);
