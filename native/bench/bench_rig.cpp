@@ -17,11 +17,11 @@ namespace facerig {
 namespace {
 
 RigOptions shipped_options(bool arkit = false) {
+  const std::string data = std::string(FACERIG_SOURCE_DIR) + "/native/data/";
+  std::vector<std::string> tables{data + "presets.json"};
+  if (arkit) tables.push_back(data + "arkit.json");
   RigOptions o;
-  o.expressions = load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/presets.json");
-  if (arkit)
-    for (Preset& p : load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/arkit.json"))
-      o.expressions.push_back(std::move(p));
+  o.expressions = load_presets(tables);
   return o;
 }
 

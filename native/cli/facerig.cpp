@@ -137,8 +137,7 @@ int rig(const std::vector<std::string>& args) {
   if (presets_paths.empty()) presets_paths.push_back(FACERIG_PRESETS_FILE);
   const facerig::Mesh mesh = facerig::read_obj(c.mesh_path);
   facerig::RigOptions rig_options;
-  for (const std::string& path : presets_paths)
-    for (facerig::Preset& p : facerig::load_presets(path)) rig_options.expressions.push_back(std::move(p));
+  rig_options.expressions = facerig::load_presets(presets_paths);
   const facerig::Detection d = facerig::detect_landmarks(mesh, options, textures_of(mesh));
   const facerig::FaceRig r = facerig::build_face_rig(mesh, d, rig_options);
   for (const std::string& n : r.notes) std::cerr << "facerig: note: " << n << "\n";

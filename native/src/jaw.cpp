@@ -17,6 +17,12 @@ Vec3 landmark_or(const Landmarks& l, Landmark k, const Vec3& estimate, const std
   return estimate;
 }
 
+// p turned by `angle` about the jaw's hinge axis. (turn_jaw is evaluate's
+// loop: written as AngleAxis * vector in a helper, evaluate ran 10 % slower.)
+inline Vec3 turned(const JawRig& jaw, const Vec3& p, double angle) {
+  return jaw.hinge_R + Eigen::AngleAxisd(angle, jaw.axis).toRotationMatrix() * (p - jaw.hinge_R);
+}
+
 double smoothstep(double x) {
   x = std::clamp(x, 0.0, 1.0);
   return x * x * (3 - 2 * x);
@@ -247,7 +253,7 @@ void turn_jaw(Points& x, const JawRig& jaw, double angle) {
   // takes the front (up x axis) downwards.
   for (size_t i = 0; i < jaw.vertices.size(); ++i) {
     const int v = jaw.vertices[i];
-    x.row(v) = jaw_turned(jaw, x.row(v).transpose(), jaw.weights[i] * angle).transpose();
+    x.row(v) = turned(jaw, x.row(v).transpose(), jaw.weights[i] * angle).transpose();
   }
 }
 

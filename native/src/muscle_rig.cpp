@@ -4,7 +4,6 @@
 #include <cmath>
 #include <iterator>
 #include <map>
-#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -212,11 +211,11 @@ class FoldTest {
     return any;
   }
 
+  // The jaw opened by `angle` (radians), worked out once an angle.
+  const JawTurn& jaw_turn(double angle) { return jaw_opened(angle).turn; }
+
  private:
-  Vec3 normal(const Points& x, Eigen::Index t) const {
-    const Vec3 a = x.row(mesh_.triangles(t, 0)).transpose();
-    return (x.row(mesh_.triangles(t, 1)).transpose() - a).cross(x.row(mesh_.triangles(t, 2)).transpose() - a);
-  }
+  Vec3 normal(const Points& x, Eigen::Index t) const { return triangle_normal(x, mesh_.triangles.row(t).transpose()); }
   // The normal with the jaw turned after x.
   Vec3 turned_normal(const Points& x, Eigen::Index t, const JawTurn& turn) const {
     Vec3 c[3];
@@ -283,12 +282,8 @@ void unfold_together(const std::vector<Together>& sets, const std::vector<Muscle
       if (test.folds(t)) {
         std::vector<std::vector<Vec3>> before;
         for (const MuscleField* f : t.fields) before.push_back(f->displacement);
-        std::optional<JawTurn> turn;
         AfterFields then;
-        if (jaw && t.jaw != 0) {
-          turn.emplace(*jaw, topo.vertex_count(), t.jaw);
-          then = [&turn](int v, const Vec3& p) { return (*turn)(v, p); };
-        }
+        if (jaw && t.jaw != 0) then = [&turn = test.jaw_turn(t.jaw)](int v, const Vec3& p) { return turn(v, p); };
         unfold_fields(t.fields, t.contractions, mesh, topo, kUnfoldRounds, t.held, then);
         for (size_t m = 0; m < t.fields.size(); ++m)
           if (t.fields[m]->displacement != before[m]) ++version[t.fields[m]], eased = true;

@@ -43,6 +43,13 @@ std::vector<Preset> load_presets(const std::string& path) {
   return parse_presets(text.str());
 }
 
+std::vector<Preset> load_presets(const std::vector<std::string>& paths) {
+  std::vector<Preset> out;
+  for (const std::string& path : paths)
+    for (Preset& p : load_presets(path)) out.push_back(std::move(p));
+  return out;
+}
+
 const Preset* find_preset(const std::vector<Preset>& presets, const std::string& name) {
   for (const Preset& p : presets)
     if (p.name == name) return &p;

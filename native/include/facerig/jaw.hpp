@@ -71,8 +71,9 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
                  const HeadFrame& frame, const JawOptions& options = {});
 
 // Where opening the jaw by any of `steps` even steps up to `most_angle`
-// (radians) turns a triangle of `mesh` over, its corners take their mean weight (a vertex in several such
-// triangles the mean of what they ask: it turns as one piece); again, until
+// (radians) turns a triangle of `mesh` over, its corners take their mean
+// weight (a vertex in several such triangles the mean of what they ask: it
+// turns as one piece); again, until
 // none turns over or `rounds` run out, keeping the round with the fewest.
 // Each round evens out one more ring round a fold. Copies welded by `topo`
 // share one weight. Only the triangles the jaw reaches at first are looked
@@ -84,13 +85,6 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
 // neighbours; ring by ring, the neighbours even out too.
 int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, double most_angle, int steps,
                        int rounds);
-
-// p turned by `angle` radians (a vertex's weight times the jaw's angle)
-// about the jaw's hinge axis. (Inline: written as AngleAxis * vector in a
-// function of its own, evaluate ran 10 % slower.)
-inline Vec3 jaw_turned(const JawRig& jaw, const Vec3& p, double angle) {
-  return jaw.hinge_R + Eigen::AngleAxisd(angle, jaw.axis).toRotationMatrix() * (p - jaw.hinge_R);
-}
 
 // The jaw opened by one angle (radians), each vertex's turn worked out
 // once: where the same opening is applied to many positions (the muscles

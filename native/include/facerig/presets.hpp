@@ -14,6 +14,9 @@ namespace facerig {
 // in the file's order. Throws InputError on text that is not such a table.
 std::vector<Preset> parse_presets(const std::string& json_text);
 std::vector<Preset> load_presets(const std::string& path);
+// The presets of several files, one after another (a rig built for the
+// presets and the ARKit shapes).
+std::vector<Preset> load_presets(const std::vector<std::string>& paths);
 
 // The preset of that name, or null.
 const Preset* find_preset(const std::vector<Preset>& presets, const std::string& name);
