@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "facerig/median.hpp"
+#include "facerig/radix_sort.hpp"
 #include "facerig/spatial_grid.hpp"
 #include "facerig/sphere_fit.hpp"
 #include "facerig/even_out.hpp"
@@ -455,15 +457,15 @@ bool find_rims(const Mesh& mesh, const Points& x, const Topology& topo, const st
   // Skin hugging the eyeball and facing it is the socket's lining behind the
   // lids, not their outer surface, even where it lies a little beyond the
   // clearance: with it the rim would run round behind the lid.
-  std::vector<long long> edges;
+  std::vector<uint64_t> edges;
   for (const Outer& t : near) {
     if (fitted && t.farthest < o.lining_reach * lid.radius && t.facing * away < 0) continue;
     for (int k = 0; k < 3; ++k) {
       const int a = std::min(t.c[k], t.c[(k + 1) % 3]), b = std::max(t.c[k], t.c[(k + 1) % 3]);
-      edges.push_back(static_cast<long long>(a) * n + b);
+      edges.push_back(static_cast<uint64_t>(a) * n + b);
     }
   }
-  std::sort(edges.begin(), edges.end());
+  radix_sort(edges, [](uint64_t e) { return e; });  // (std::sort was a third of the scan's lids)
   // Boundary edges near the corner line: the rim candidates, joined into sets.
   std::vector<int> group(static_cast<size_t>(n));
   for (int v = 0; v < n; ++v) group[v] = v;

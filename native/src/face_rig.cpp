@@ -131,7 +131,7 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
     rig.notes.push_back("the skin is mirror-symmetric: landmark pairs averaged with their mirror images, the frame "
                         "put on the mirror plane");
   // (the jaw first: it turns the muscles' skin after them where an expression opens it)
-  rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw);
+  rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw, edge);
   rig.muscles =
       build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr, o.expressions, &rig.jaw);
   const int rounds = o.smoothing_rounds >= 0

@@ -46,7 +46,7 @@ constexpr double kSmallPart = 1.0;
 }  // namespace
 
 JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& l,
-                 const HeadFrame& f, const JawOptions& o) {
+                 const HeadFrame& f, const JawOptions& o, double skin_edge) {
   for (Landmark k : {Landmark::mouth_corner_L, Landmark::mouth_corner_R})
     if (!l[k].found) throw InputError(std::string("the jaw needs the mouth corners; ") + landmark_name(k) + " is missing");
   JawRig jaw;
@@ -75,7 +75,8 @@ JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>
   if (n.dot(f.up) < 0) n = -n;  // away from the jaw: upwards
   jaw.cut_normal = n;
   const Vec3 on_cut = jaw.hinge_R;
-  const double band = std::max(o.blend_band * w, 1.0 * median_edge_length(mesh, topo, skin));
+  const double band =
+      std::max(o.blend_band * w, skin_edge >= 0 ? skin_edge : median_edge_length(mesh, topo, skin));
   // Only what lies in front of the hinges is jaw; the neck behind them is not.
   Vec3 ahead_dir = f.front - f.front.dot(jaw.axis) * jaw.axis;
   ahead_dir.normalize();

@@ -11,6 +11,9 @@ Vec3 reflect(const Vec3& p, const ExactMirror& m) { return p - 2 * (p - m.point)
 namespace {
 
 constexpr int kSamples = 1000;
+// A round that leaves more than this share of the misfit before it is not
+// converging on a mirror plane.
+constexpr double kConverging = 0.8;
 
 }  // namespace
 
@@ -27,6 +30,7 @@ ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vect
   const size_t fine = std::max<size_t>(1, points.size() / kSamples);
   const size_t coarse = std::max<size_t>(1, points.size() / (kSamples / 10));
   std::vector<double> misfit;
+  double misfit_before = 0;
   // A few rounds of "mirror, pair with the nearest, refit the plane": the
   // frame's plane is within a fraction of an edge of the true one.
   for (int round = 0; round < 4; ++round) {
@@ -52,8 +56,13 @@ ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vect
     // (the misfit of the plane this round started from)
     std::nth_element(misfit.begin(), misfit.begin() + static_cast<long>(misfit.size() / 2), misfit.end());
     m.misfit = misfit[misfit.size() / 2];
-    // A scan or an asymmetric model is off by about an edge: no need to refine further.
-    if (m.misfit > 10 * tolerance) break;
+    // A scan or an asymmetric model is off by about an edge, and refitting
+    // does not bring it nearer: no need to refine further. (A mirrored
+    // head's misfit fell tenfold a round on the shared heads, from at most
+    // 0.13 edges; the scan's and ICT samples' stayed at 0.3-0.5.)
+    if (m.misfit > 10 * tolerance || (round > 0 && m.misfit > tolerance && m.misfit > kConverging * misfit_before))
+      break;
+    misfit_before = m.misfit;
   }
   m.found = m.misfit < tolerance;
   if (m.normal.dot(f.left) < 0) m.normal = -m.normal;

@@ -27,14 +27,21 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
   const double cos_zone = std::cos(m.zone_angle);
   MuscleField f;
   f.name = m.name;
+  const double end2 = m.falloff_end * m.falloff_end, cos2_zone = cos_zone * cos_zone;
   for (Eigen::Index v = 0; v < rest.rows(); ++v) {
     if (allowed && !(*allowed)[v]) continue;
     const Vec3 to = rest.row(v).transpose() - m.origin;
-    const double d = to.norm();
-    if (d <= 0 || d >= m.falloff_end) continue;
-    if (beyond_bound(m, rest.row(v).transpose())) continue;
-    const double c = dir.dot(to) / d;
+    // Most of the head lies beyond the fall-off or outside the cone: that
+    // is told by squared lengths, with no root (the scan's rig: 4 % of its
+    // build). On either border the field is zero, so how a tie falls
+    // changes nothing.
+    const double d2 = to.squaredNorm(), along = dir.dot(to);
+    if (!(d2 > 0) || d2 >= end2) continue;
+    if (cos_zone >= 0 && (along <= 0 || along * along <= cos2_zone * d2)) continue;
+    const double d = std::sqrt(d2);
+    const double c = along / d;
     if (c <= cos_zone) continue;  // outside the cone (or behind the origin)
+    if (beyond_bound(m, rest.row(v).transpose())) continue;
     const double mu = std::acos(std::min(1.0, c));
     const double angular = 0.5 * (1 + std::cos(M_PI * mu / m.zone_angle));
     const double radial = d < m.falloff_start ? std::cos((1 - d / m.falloff_start) * M_PI / 2)

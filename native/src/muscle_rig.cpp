@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "facerig/spatial_grid.hpp"
 #include "facerig/unfold_field.hpp"
 
 namespace facerig {
@@ -20,18 +21,6 @@ namespace {
 constexpr int kUnfoldRounds = 30;
 // Passes over the muscles that contract together (unfold_together).
 constexpr int kPairPasses = 4;
-
-// The skin vertex nearest p.
-Vec3 on_skin(const Mesh& mesh, const std::vector<char>& skin, const Vec3& p) {
-  double best = 1e300;
-  Vec3 at = p;
-  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v) {
-    if (!skin[v]) continue;
-    const double d2 = (mesh.vertices.row(v).transpose() - p).squaredNorm();
-    if (d2 < best) { best = d2; at = mesh.vertices.row(v).transpose(); }
-  }
-  return at;
-}
 
 // Each right muscle (`<name>_R`) as the mirror image of its left partner:
 // mirror-averaged landmarks put both ends in mirror places, but the skin
@@ -89,6 +78,9 @@ struct Together {
   std::vector<double> contractions;
   size_t held = 0;
   double jaw = 0;  // radians: the expression opens the jaw too
+  // Known to fold nothing as the fields are: runs only once another set has
+  // eased one of them.
+  bool clean = false;
 };
 
 MuscleField* named(std::vector<MuscleField>& fields, const std::string& name) {
@@ -262,8 +254,8 @@ class FoldTest {
 // pass did not do: the mirror pairs eased ICT 7810's left levator and its
 // pair with the alaeque nasi then folded a triangle by the nose wing, and in
 // the other order the side pairs folded 7709's again.
-void unfold_together(const std::vector<Together>& sets, const std::vector<MuscleField>& fields, const Mesh& mesh,
-                     const Topology& topo, const JawRig* jaw) {
+void unfold_together(const std::vector<Together>& sets, FoldTest& test, const Mesh& mesh, const Topology& topo,
+                     const JawRig* jaw) {
   // A set runs again only when another has eased one of its fields since
   // it last ran (each field's version counts its easings).
   std::unordered_map<const MuscleField*, int> version;
@@ -273,7 +265,8 @@ void unfold_together(const std::vector<Together>& sets, const std::vector<Muscle
     return out;
   };
   std::vector<std::vector<int>> ran(sets.size());
-  FoldTest test(mesh, topo, fields, jaw);
+  for (size_t i = 0; i < sets.size(); ++i)
+    if (sets[i].clean) ran[i] = versions(sets[i]);
   for (int pass = 0; pass < kPairPasses; ++pass) {
     bool eased = false;
     for (size_t i = 0; i < sets.size(); ++i) {
@@ -339,8 +332,10 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
   // follows the skin (a chord of it), as Waters' vectors do.
   // A midline muscle's ends stay on the midline (the nearest skin vertex may
   // lie to one side of it, and the muscle would pull the face askew).
+  const SpatialGrid on_skin(positions(mesh, representatives(topo, skin)), 0.01 * frame.width);
   auto snap = [&](const Vec3& p) {
-    Vec3 q = on_skin(mesh, skin, p);
+    const int nearest = on_skin.nearest(p);
+    Vec3 q = nearest >= 0 ? on_skin.point(nearest) : p;
     if (std::abs(frame.local(p).x()) <= 1e-9 * frame.width) q -= frame.left.dot(q - frame.nose) * frame.left;
     return q;
   };
@@ -370,13 +365,20 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
   std::vector<MuscleField> fields;
   for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
-  for (MuscleField& f : fields) unfold_field(f, mesh, topo, kUnfoldRounds);
+  // Each alone first; the quick test passes most as they are.
+  FoldTest test(mesh, topo, fields, jaw);
+  std::vector<Together> alone;
+  for (MuscleField& f : fields) {
+    Together t{{&f}, {1.0}, 0};
+    t.clean = !test.folds(t) || unfold_field(f, mesh, topo, kUnfoldRounds) == 0;
+    alone.push_back(std::move(t));
+  }
   std::vector<Together> sets = pairs_together(fields);
   for (Together& t : expressions_together(fields, together)) sets.push_back(std::move(t));
   // (each alone again, once another set has eased it: eased for ICT 7423's
   // mouthStretchRight, its depressor anguli oris folded 10 triangles alone)
-  for (MuscleField& f : fields) sets.push_back({{&f}, {1.0}, 0});
-  unfold_together(sets, fields, mesh, topo, jaw);
+  for (Together& t : alone) sets.push_back(std::move(t));
+  unfold_together(sets, test, mesh, topo, jaw);
   return fields;
 }
 

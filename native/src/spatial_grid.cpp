@@ -111,6 +111,17 @@ int SpatialGrid::nearest(const Vec3& q, double max_distance) const {
   return best;
 }
 
+int SpatialGrid::nearest(const Vec3& q) const {
+  if (points_.empty()) return -1;
+  // No point lies farther than the grid's farthest corner.
+  const Vec3 extent = cell_ * Vec3(dims_[0], dims_[1], dims_[2]);
+  const double farthest = (q - origin_).cwiseAbs().cwiseMax((q - origin_ - extent).cwiseAbs()).norm() * (1 + 1e-9);
+  for (double r = 2 * cell_;; r = std::min(4 * r, farthest)) {
+    const int k = nearest(q, r);
+    if (k >= 0 || r >= farthest) return k;
+  }
+}
+
 void SpatialGrid::within(const Vec3& q, double radius, std::vector<int>& out) const {
   out.clear();
   if (points_.empty()) return;

@@ -376,15 +376,18 @@ std::vector<int> representatives(const Topology& topo, const std::vector<char>& 
 }
 
 double median_edge_length(const Mesh& mesh, const Topology& topo, const std::vector<char>& mask) {
-  std::vector<double> e;
+  // (squared: the median of the squares is the square of the median, and
+  // one root is cheaper than one an edge)
+  std::vector<double> e2;
+  e2.reserve(topo.ring.size() / 2);
   for (int v = 0; v < topo.vertex_count(); ++v)
     if (mask[v] && topo.representative[v] == v)
       topo.for_each_neighbour(v, [&](int u) {
-        if (u > v && mask[u]) e.push_back((mesh.vertices.row(v) - mesh.vertices.row(u)).norm());
+        if (u > v && mask[u]) e2.push_back((mesh.vertices.row(v) - mesh.vertices.row(u)).squaredNorm());
       });
-  if (e.empty()) return 0;
-  std::nth_element(e.begin(), e.begin() + static_cast<long>(e.size() / 2), e.end());
-  return e[e.size() / 2];
+  if (e2.empty()) return 0;
+  std::nth_element(e2.begin(), e2.begin() + static_cast<long>(e2.size() / 2), e2.end());
+  return std::sqrt(e2[e2.size() / 2]);
 }
 
 std::vector<int> unwelded_parts(const Mesh& mesh, int* count) {

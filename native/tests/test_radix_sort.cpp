@@ -16,7 +16,7 @@ namespace {
 // so passes are skipped) and many equal keys (the order of equals is kept).
 TEST(RadixSort, MatchesStableSort) {
   std::mt19937_64 rng(3);
-  for (size_t n : {size_t(0), size_t(1), size_t(500), size_t(200000)})
+  for (size_t n : {size_t(0), size_t(1), size_t(500), size_t(5000), size_t(200000)})
     for (uint64_t mask : {~uint64_t(0), uint64_t(0xfff) << 40, uint64_t(7)}) {
       std::vector<std::pair<uint64_t, int>> items(n);
       for (size_t i = 0; i < n; ++i) items[i] = {rng() & mask, static_cast<int>(i)};

@@ -75,9 +75,33 @@ INSTANTIATE_TEST_SUITE_P(CellSizes, SpatialGridVsBruteForce,
                                            GridCase{"huge_radius", 0.05, 10.0}),  // radius covers everything
                          [](const ::testing::TestParamInfo<GridCase>& info) { return std::string(info.param.name); });
 
+// However far the query lies, inside the grid or many grid sizes off it, and
+// whatever the cell: the nearest of all points.
+TEST(SpatialGrid, NearestAnywhere) {
+  const Vec3 extent(2.0, 1.0, 0.5);
+  const std::vector<Vec3> pts = random_points(2000, 6, extent);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double cell : {0.01, 0.1, 1.0})
+    for (double spread : {0.5, 3.0, 100.0}) {
+      const SpatialGrid grid(pts, cell);
+      for (int k = 0; k < 100; ++k) {
+        const Vec3 q = 0.5 * extent + spread * Vec3(u(rng), u(rng), u(rng));
+        const int n = grid.nearest(q);
+        ASSERT_GE(n, 0) << "cell " << cell << " spread " << spread << " query " << k;
+        EXPECT_DOUBLE_EQ((grid.point(n) - q).norm(), (pts[brute_nearest(pts, q, 1e300)] - q).norm())
+            << "cell " << cell << " spread " << spread << " query " << k;
+      }
+    }
+  // One point, asked from far away.
+  const SpatialGrid one({Vec3(1, 2, 3)}, 0.1);
+  EXPECT_EQ(one.nearest(Vec3(1e6, -1e6, 0)), 0);
+}
+
 TEST(SpatialGrid, EmptyAndDegenerateSets) {
   const SpatialGrid empty({}, 0.1);
   EXPECT_EQ(empty.nearest(Vec3::Zero(), 1.0), -1);
+  EXPECT_EQ(empty.nearest(Vec3::Zero()), -1);
   std::vector<int> out{7};
   empty.within(Vec3::Zero(), 1.0, out);
   EXPECT_TRUE(out.empty());

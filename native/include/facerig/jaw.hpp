@@ -67,8 +67,10 @@ struct JawRig {
 // piece) are cut like the skin.
 // Missing hinges are estimated below the ear roots, or from the head's
 // proportions. Throws InputError when the mouth corners are missing.
+// skin_edge: the skin's median edge length (median_edge_length), worked out
+// here when not given (negative).
 JawRig build_jaw(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin, const Landmarks& landmarks,
-                 const HeadFrame& frame, const JawOptions& options = {});
+                 const HeadFrame& frame, const JawOptions& options = {}, double skin_edge = -1);
 
 // Where opening the jaw by any of `steps` even steps up to `most_angle`
 // (radians) turns a triangle of `mesh` over, its corners take their mean

@@ -18,6 +18,9 @@ class SpatialGrid {
   // Index of the nearest point to q within max_distance, or -1. Cost grows
   // with (max_distance / cell)^3: keep the cell near the query distance.
   int nearest(const Vec3& q, double max_distance) const;
+  // Index of the nearest point to q however far (-1 only for an empty set),
+  // searched within radii growing from two cells.
+  int nearest(const Vec3& q) const;
   // Indices of the points within radius of q.
   void within(const Vec3& q, double radius, std::vector<int>& out) const;
   const Vec3& point(int i) const { return points_[static_cast<size_t>(i)]; }
