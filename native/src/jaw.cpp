@@ -163,22 +163,20 @@ int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, doub
         reached.push_back(t);
         break;
       }
-  // The reached triangles' corners (and their welded copies), turned by
-  // each angle; every other vertex stays at rest.
-  std::vector<char> on_reached(static_cast<size_t>(n), 0);
-  for (Eigen::Index t : reached)
-    for (int k = 0; k < 3; ++k) on_reached[topo.representative[mesh.triangles(t, k)]] = 1;
-  std::vector<int> moving;
-  for (int v = 0; v < n; ++v)
-    if (on_reached[topo.representative[v]]) moving.push_back(v);
   const size_t n_steps = static_cast<size_t>(std::max(steps, 0));
   std::vector<Points> at(n_steps, mesh.vertices);
   // Each vertex is turned again, and its triangles tested again, only when
   // its weight changed: a round evens out a few rings round the folds, and
   // turning and testing everything at every step, every round, put 25 ms on
   // a noisy ICT head's rig. The steps' turns follow from the first's by the
-  // angle-sum rule (Rodrigues' formula): one sine and cosine a vertex.
-  std::vector<double> turned_at(static_cast<size_t>(n), std::nan(""));
+  // angle-sum rule (Rodrigues' formula): one sine and cosine a vertex. The
+  // reached triangles' corners (and their welded copies) are turned first;
+  // every other vertex stays at rest until its weight changes.
+  std::vector<double> turned_at(static_cast<size_t>(n), 0.0);
+  for (Eigen::Index t : reached)
+    for (int k = 0; k < 3; ++k) turned_at[static_cast<size_t>(topo.representative[mesh.triangles(t, k)])] = std::nan("");
+  for (int v = 0; v < n; ++v)
+    if (std::isnan(turned_at[static_cast<size_t>(topo.representative[v])])) turned_at[static_cast<size_t>(v)] = std::nan("");
   auto turn = [&](int v, double w) {
     const Vec3 u = mesh.vertices.row(v).transpose() - jaw.hinge_R;
     const Vec3 across = jaw.axis.cross(u), along = jaw.axis * jaw.axis.dot(u);
@@ -193,18 +191,29 @@ int even_out_jaw_folds(JawRig& jaw, const Mesh& mesh, const Topology& topo, doub
     }
   };
   std::vector<int> reached_index(static_cast<size_t>(mesh.triangles.rows()), -1);
-  for (size_t i = 0; i < reached.size(); ++i) reached_index[static_cast<size_t>(reached[i])] = static_cast<int>(i);
-  std::vector<Vec3> rest_normal(reached.size());
-  for (size_t i = 0; i < reached.size(); ++i) rest_normal[i] = triangle_normal(mesh.vertices, mesh.triangles.row(reached[i]).transpose());
-  std::vector<char> stale(reached.size(), 1), folds(reached.size(), 0);
+  std::vector<Vec3> rest_normal;
+  std::vector<char> stale, folds;
+  auto reach = [&](Eigen::Index t) {
+    reached_index[static_cast<size_t>(t)] = static_cast<int>(rest_normal.size());
+    rest_normal.push_back(triangle_normal(mesh.vertices, mesh.triangles.row(t).transpose()));
+    stale.push_back(1);
+    folds.push_back(0);
+  };
+  for (Eigen::Index t : reached) reach(t);
   auto folded = [&](const std::vector<double>& w) {
-    for (int v : moving) {
+    for (int v = 0; v < n; ++v) {
       const int r = topo.representative[v];
       if (w[r] == turned_at[static_cast<size_t>(v)]) continue;
       turned_at[static_cast<size_t>(v)] = w[r];
       turn(v, w[r]);
-      for (int k = topo.face_offsets[r]; k < topo.face_offsets[r + 1]; ++k)
-        if (const int i = reached_index[static_cast<size_t>(topo.faces[k])]; i >= 0) stale[static_cast<size_t>(i)] = 1;
+      // (a vertex evened out from 0 moves triangles that nothing moved
+      // before: those are tested from now on. Left out, ICT 7000 with
+      // noise opened its mouth over one it had turned over so.)
+      for (int k = topo.face_offsets[r]; k < topo.face_offsets[r + 1]; ++k) {
+        const int t = topo.faces[k];
+        if (reached_index[static_cast<size_t>(t)] < 0) reached.push_back(t), reach(t);
+        stale[static_cast<size_t>(reached_index[static_cast<size_t>(t)])] = 1;
+      }
     }
     std::vector<Eigen::Index> out;
     for (size_t i = 0; i < reached.size(); ++i) {

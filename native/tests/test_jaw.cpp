@@ -150,37 +150,60 @@ TEST(Jaw, AWideOpeningDoesNotTurnTheSkinUnderTheChinOver) {
   EXPECT_GT(weight_of(jaw).at(nearest(s.mesh, {0, -6.5, 4.6})), 0.9);
 }
 
-TEST(Jaw, WhereTheTurnFoldsATriangleTheWeightsAreEvenedOutRoundIt) {
-  // A shelf under the hinge axis, as the mouth's floor lies: opening moves
-  // it back as well as down, each vertex by its weight. One vertex weighted
-  // well above its neighbours moves back past the row behind it.
-  const int n = 9;
-  Mesh shelf = flat_grid(n, 1.0);
-  for (Eigen::Index v = 0; v < shelf.vertices.rows(); ++v)
-    shelf.vertices.row(v) = Eigen::RowVector3d(shelf.vertices(v, 0), -1.0, 2.0 + 0.1 * shelf.vertices(v, 1));
-  const Topology topo = build_topology(shelf, 1e-9);
-  JawRig jaw;  // hinges on the x axis
-  jaw.hinge_L = Vec3(1, 0, 0);
-  const int spike = n * n / 2;
-  for (int v = 0; v < n * n; ++v) {
-    jaw.vertices.push_back(v);
-    jaw.weights.push_back(v == spike ? 0.8 : 0.5);
+// A shelf under the hinge axis (x), as the mouth's floor lies: opening
+// moves it back as well as down, each vertex by its weight.
+struct Shelf {
+  static constexpr int n = 9;  // vertices a side
+  Mesh mesh = flat_grid(n, 1.0);
+  Topology topo;
+  JawRig jaw;  // hinges on the x axis, no weights yet
+  Shelf() {
+    for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v)
+      mesh.vertices.row(v) = Eigen::RowVector3d(mesh.vertices(v, 0), -1.0, 2.0 + 0.1 * mesh.vertices(v, 1));
+    topo = build_topology(mesh, 1e-9);
+    jaw.hinge_L = Vec3(1, 0, 0);
   }
-  const std::vector<double> angles{0.1, 0.2, 0.3};
-  auto folds = [&](const JawRig& j) {
+  // The most triangles turned over opening by 0.1, 0.2 or 0.3.
+  int folds() const {
     int most = 0;
-    for (double a : angles) most = std::max(most, turned_over_count(shelf, pose_jaw(shelf.vertices, j, a)));
+    for (double a : {0.1, 0.2, 0.3}) most = std::max(most, turned_over_count(mesh, pose_jaw(mesh.vertices, jaw, a)));
     return most;
-  };
-  ASSERT_GT(folds(jaw), 0);
-  EXPECT_EQ(even_out_jaw_folds(jaw, shelf, topo, 0.3, 3, 20), 0);
-  EXPECT_EQ(folds(jaw), 0);
+  }
+};
+
+TEST(Jaw, WhereTheTurnFoldsATriangleTheWeightsAreEvenedOutRoundIt) {
+  // One vertex weighted well above its neighbours moves back past the row behind it.
+  Shelf s;
+  const int n = Shelf::n, spike = n * n / 2;
+  for (int v = 0; v < n * n; ++v) {
+    s.jaw.vertices.push_back(v);
+    s.jaw.weights.push_back(v == spike ? 0.8 : 0.5);
+  }
+  ASSERT_GT(s.folds(), 0);
+  EXPECT_EQ(even_out_jaw_folds(s.jaw, s.mesh, s.topo, 0.3, 3, 20), 0);
+  EXPECT_EQ(s.folds(), 0);
   // Only the spike and the rings round it changed.
-  const auto w = weight_of(jaw);
+  const auto w = weight_of(s.jaw);
   ASSERT_EQ(w.size(), static_cast<size_t>(n * n));
   EXPECT_LT(w.at(spike), 0.8);
   EXPECT_EQ(w.at(0), 0.5);
   EXPECT_EQ(w.at(n * n - 1), 0.5);
+}
+
+TEST(Jaw, EvenedOutWeightsSpreadingOntoStillSkinAreTestedThere) {
+  // One vertex weighted and the rest still: evened out, its weight spreads
+  // to its neighbours, which then move triangles that nothing moved before;
+  // the count returned must be what the weights now fold, those triangles
+  // included (ICT 7000 with noise of 0.1 % of its size opened its mouth
+  // over a triangle turned over so).
+  Shelf s;
+  s.jaw.vertices = {Shelf::n * Shelf::n / 2};
+  s.jaw.weights = {0.8};
+  ASSERT_GT(s.folds(), 0);
+  const int left = even_out_jaw_folds(s.jaw, s.mesh, s.topo, 0.3, 3, 20);
+  EXPECT_EQ(left, s.folds());  // (before they were: 0 returned, 6 folded)
+  EXPECT_EQ(left, 0);
+  EXPECT_GT(s.jaw.vertices.size(), 4u);
 }
 
 TEST(Jaw, LowerTeethFollowRigidlyUpperTeethStay) {
