@@ -19,8 +19,20 @@ constexpr double kDamping = 0.8;
 // thirds of its neighbours' mean (those a ring further out are not eased),
 // and on ICT 7000 decimated to a third a smile kept folding a cheek triangle
 // on the zygomatic major's; so then the damping compounds round by round.
-double damping(int damped_round, bool any_held) {
-  return any_held ? std::pow(kDamping, damped_round + 1) : kDamping;
+// Without fields held it compounds too, after `rounds` rounds at kDamping
+// that left folds, but only at a field's edge (a corner with a neighbour
+// the field does not reach): there a corner settles at a share of its
+// neighbours' mean, and a sliver of a noisy scan (noise of a tenth of a
+// percent of the head's size: the sample head's orbicularis oris, a sliver
+// 0.4 % as high as long) turned over under even that. Compounding inside a
+// field dug into it (ICT 7010's smile: a mouth corner rose 1 % IOD, not 10).
+struct Damping {
+  double inside = 1, edge = 1;  // 1 while only evening out
+};
+Damping damping(int round, int rounds, bool any_held) {
+  if (round < rounds) return {};
+  if (any_held) return {std::pow(kDamping, round - rounds + 1), std::pow(kDamping, round - rounds + 1)};
+  return {kDamping, round < 2 * rounds ? kDamping : std::pow(kDamping, round - 2 * rounds + 1)};
 }
 
 }  // namespace
@@ -103,8 +115,9 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<dou
   std::vector<char> eased(n);
   std::vector<int> next_slot;  // the eased slots, and their new values k_fields at a time
   std::vector<Vec3> next_value, sum(k_fields);
-  for (int round = 0; round < 2 * rounds && !folds.empty(); ++round) {
-    const double damp = round >= rounds ? damping(round - rounds, held > 0) : 1.0;
+  std::vector<char> at_edge(k_fields);
+  for (int round = 0; round < 3 * rounds && !folds.empty(); ++round) {
+    const Damping damp = damping(round, rounds, held > 0);
     next_slot.clear();
     next_value.clear();
     std::fill(eased.begin(), eased.end(), 0);
@@ -113,17 +126,20 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<dou
       if (s < 0 || eased[static_cast<size_t>(s)]) return;
       eased[static_cast<size_t>(s)] = 1;
       std::fill(sum.begin(), sum.end(), Vec3::Zero());
+      std::fill(at_edge.begin(), at_edge.end(), 0);
       int count = 0;
       topo.for_each_neighbour(r, [&](int u) {
-        if (slot[u] >= 0)
-          for (size_t m = 0; m < k_fields; ++m) sum[m] += own[m][static_cast<size_t>(slot[u])];
+        for (size_t m = 0; m < k_fields; ++m)
+          if (slot[u] >= 0 && reaches[m][static_cast<size_t>(slot[u])]) sum[m] += own[m][static_cast<size_t>(slot[u])];
+          else at_edge[m] = 1;
         ++count;
       });
       next_slot.push_back(s);
       for (size_t m = 0; m < k_fields; ++m) {
         const Vec3& d = own[m][static_cast<size_t>(s)];
+        const double by = at_edge[m] ? damp.edge : damp.inside;
         next_value.push_back(m >= held && reaches[m][static_cast<size_t>(s)]
-                                 ? Vec3(damp * 0.5 * (d + (count ? Vec3(sum[m] / count) : d)))
+                                 ? Vec3(by * 0.5 * (d + (count ? Vec3(sum[m] / count) : d)))
                                  : d);
       }
     };
@@ -131,7 +147,7 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<dou
       for (int k = 0; k < 3; ++k) {
         const int r = topo.representative[mesh.triangles(t, k)];
         ease(r);
-        if (damp < 1) topo.for_each_neighbour(r, ease);
+        if (damp.inside < 1) topo.for_each_neighbour(r, ease);
       }
     for (size_t i = 0; i < next_slot.size(); ++i) {
       const size_t s = static_cast<size_t>(next_slot[i]);

@@ -76,6 +76,40 @@ TEST(UnfoldField, DampsAnEvenCompressionPastZero) {
   EXPECT_EQ(folds(grid, f), 0);
 }
 
+TEST(UnfoldField, DampsASliverAtTheFieldsEdgeToNothing) {
+  // A sliver (its height 0.4 % of its length) with one corner just inside
+  // the field and two outside, as noise leaves at a field's rim: the field
+  // pushes that corner across. Evened out and damped at a constant rate,
+  // the corner settles at a share of its neighbours' mean, which still
+  // turns it over; damped harder round by round, it does not.
+  Mesh grid = flat_grid(21, 1.0);
+  const double radius = 0.45;
+  auto inside = [&](Eigen::Index v) { return grid.vertices.row(v).norm() < radius; };
+  Eigen::Index sliver = -1;  // of those with one corner inside, the one whose corner is deepest
+  int corner = -1;
+  double deepest = radius;
+  for (Eigen::Index t = 0; t < grid.triangles.rows(); ++t) {
+    int in = 0, k_in = -1;
+    for (int k = 0; k < 3; ++k)
+      if (inside(grid.triangles(t, k))) ++in, k_in = k;
+    if (in == 1 && grid.vertices.row(grid.triangles(t, k_in)).norm() < deepest)
+      sliver = t, corner = k_in, deepest = grid.vertices.row(grid.triangles(t, k_in)).norm();
+  }
+  ASSERT_GE(sliver, 0);
+  const int c = grid.triangles(sliver, corner), a = grid.triangles(sliver, (corner + 1) % 3),
+            b = grid.triangles(sliver, (corner + 2) % 3);
+  const Vec3 pa = grid.vertices.row(a).transpose(), pb = grid.vertices.row(b).transpose();
+  // Outwards from the centre, fading to nothing at the rim (the field as
+  // the grid was; then the corner goes almost onto the opposite edge).
+  MuscleField f = field_on(grid, radius, [&](const Vec3& p) { return Vec3(0.05 * (1 - p.norm() / radius) * p.normalized()); });
+  const Vec3 mid = 0.5 * (pa + pb), away = (grid.vertices.row(c).transpose() - mid).normalized();
+  grid.vertices.row(c) = (mid + 0.004 * (pb - pa).norm() * away).transpose();
+  const Topology topo = build_topology(grid, 1e-9);
+  ASSERT_GT(folds(grid, f), 0);
+  EXPECT_EQ(unfold_field(f, grid, topo, 30), 0);
+  EXPECT_EQ(folds(grid, f), 0);
+}
+
 TEST(UnfoldField, CopiesOfAVertexMoveAlike) {
   // A square fan round a centre vertex that a UV seam splits into two copies.
   const Mesh fan = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, 0}},

@@ -14,7 +14,8 @@ namespace facerig {
 // neighbours' (those outside the field count as still and stay so), round
 // by round until no triangle it reaches turns over, for up to `rounds`
 // rounds; then, where folds are left, up to `rounds` more that also damp
-// the corners and the ring round them.
+// the corners and the ring round them, and up to `rounds` more that damp
+// them harder round by round.
 //
 // Why: a narrow cone (levator labii alaeque nasi's 18 degrees) spans one or
 // two triangles of a coarse mesh, so a vertex near its axis moves several
