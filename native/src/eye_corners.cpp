@@ -93,6 +93,10 @@ void find_eye_corners(const SearchContext& ctx, Landmarks& out) {
       if (side * ctx.local(v).x() > side * ctx.local(ou).x()) ou = v;
     }
     const double share = double(eye.size()) / double(s.candidates.size());
+    if ((ctx.mesh.vertices.row(in) - ctx.mesh.vertices.row(ou)).norm() < kLeastEyeWidth * ctx.unit()) {
+      out[inner] = out[outer] = missing("the eye opening found is too narrow for an eye (its ends lie together)");
+      continue;
+    }
     out[inner] = point_at(ctx.mesh, in, share);
     out[outer] = point_at(ctx.mesh, ou, share);
   }

@@ -125,7 +125,8 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
   const std::vector<char> skin = skin_of_frame(mesh, topo, frame);
   const double edge = median_edge_length(mesh, topo, skin);
   const ExactMirror mirror = exact_mirror(mesh, topo, skin, frame, edge);
-  const Landmarks used = mirror.found ? mirror_averaged(landmarks, mirror) : landmarks;
+  const Landmarks eyes_whole = with_eye_corners(landmarks, frame, rig.notes);
+  const Landmarks used = mirror.found ? mirror_averaged(eyes_whole, mirror) : eyes_whole;
   rig.frame = mirror.found ? mirrored_frame(frame, mirror) : frame;
   if (mirror.found)
     rig.notes.push_back("the skin is mirror-symmetric: landmark pairs averaged with their mirror images, the frame "

@@ -1,6 +1,8 @@
 #include "facerig/mirror_landmarks.hpp"
 
 #include <algorithm>
+#include <string>
+#include <utility>
 
 #include "facerig/spatial_grid.hpp"
 
@@ -67,6 +69,37 @@ ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vect
   m.found = m.misfit < tolerance;
   if (m.normal.dot(f.left) < 0) m.normal = -m.normal;
   return m;
+}
+
+Landmarks with_eye_corners(const Landmarks& l, const HeadFrame& f, std::vector<std::string>& notes) {
+  struct Eye {
+    Landmark inner, outer;
+    const char* name;
+  };
+  const Eye eyes[2] = {{Landmark::eye_inner_L, Landmark::eye_outer_L, "left"},
+                       {Landmark::eye_inner_R, Landmark::eye_outer_R, "right"}};
+  auto whole = [&](const Eye& e) {
+    return l[e.inner].found && l[e.outer].found &&
+           (l[e.inner].position - l[e.outer].position).norm() >= kLeastEyeWidth * f.width;
+  };
+  Landmarks out = l;
+  for (int side = 0; side < 2; ++side) {
+    const Eye &eye = eyes[side], &other = eyes[1 - side];
+    if (whole(eye) || !whole(other)) continue;
+    for (const auto& [to, from] : {std::pair{eye.inner, other.inner}, std::pair{eye.outer, other.outer}}) {
+      Vec3 p = f.local(l[from].position);
+      p.x() = -p.x();
+      out[to].found = true;
+      out[to].position = f.world(p);
+      out[to].vertex = -1;
+      out[to].confidence = 0;
+      out[to].reason = "estimated";
+    }
+    notes.push_back(std::string("the ") + eye.name + " eye's corners were mirrored from the " + other.name +
+                    " eye's (missing, or found closer together than " +
+                    std::to_string(static_cast<int>(100 * kLeastEyeWidth)) + " % of the head's width)");
+  }
+  return out;
 }
 
 Landmarks mirror_averaged(const Landmarks& l, const ExactMirror& m) {

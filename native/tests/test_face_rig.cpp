@@ -256,5 +256,36 @@ TEST(MirrorLandmarks, ASymmetricMeshGetsMirroredLandmarks) {
   EXPECT_FALSE(exact_mirror(lumpy, topo, skin, b.f, edge).found);
 }
 
+TEST(MirrorLandmarks, AnEyeFoundAsOnePointTakesTheOtherEyesCornersMirrored) {
+  const Ball b = ball();
+  Landmarks l = b.l;
+  l[Landmark::eye_outer_L] = l[Landmark::eye_inner_L];  // both corners on one vertex
+  std::vector<std::string> notes;
+  const Landmarks whole = with_eye_corners(l, b.f, notes);
+  ASSERT_EQ(notes.size(), 1u);
+  for (const auto& [left, right] : {std::pair{Landmark::eye_inner_L, Landmark::eye_inner_R},
+                                    std::pair{Landmark::eye_outer_L, Landmark::eye_outer_R}}) {
+    ASSERT_TRUE(whole[left].found);
+    EXPECT_EQ(whole[left].reason, "estimated");
+    const Vec3 p = b.f.local(whole[left].position), q = b.f.local(l[right].position);
+    EXPECT_NEAR(p.x(), -q.x(), 1e-9);
+    EXPECT_NEAR(p.y(), q.y(), 1e-9);
+    EXPECT_NEAR(p.z(), q.z(), 1e-9);
+  }
+  // The rig is made so (before, the sphincter round that eye had no width
+  // and there was no rig), and says why.
+  const FaceRig rig = build_face_rig(b.mesh, l, b.f, RigOptions{});
+  EXPECT_FALSE(rig.muscles.fields.empty());
+  EXPECT_TRUE(std::any_of(rig.notes.begin(), rig.notes.end(),
+                          [](const std::string& n) { return n.find("mirrored from the right eye") != std::string::npos; }));
+  // Both eyes whole, or both broken: nothing to mirror from.
+  notes.clear();
+  EXPECT_EQ(with_eye_corners(b.l, b.f, notes)[Landmark::eye_outer_L].position, b.l[Landmark::eye_outer_L].position);
+  l[Landmark::eye_outer_R] = LandmarkPoint{};
+  const Landmarks none = with_eye_corners(l, b.f, notes);
+  EXPECT_TRUE(notes.empty());
+  EXPECT_FALSE(none[Landmark::eye_outer_R].found);
+}
+
 }  // namespace
 }  // namespace facerig::testing

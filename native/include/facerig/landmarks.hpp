@@ -27,6 +27,9 @@ enum class Landmark {
 };
 constexpr int kLandmarkCount = 21;
 constexpr int kGeometricCount = 13;  // the first 13 come from shape, the rest from colour
+// An eye is wider than this share of the head's width (about 0.2: "five
+// eyes"); corners found closer together are no eye's.
+constexpr double kLeastEyeWidth = 0.05;
 
 const char* landmark_name(Landmark l);
 std::optional<Landmark> landmark_from_name(const std::string& name);

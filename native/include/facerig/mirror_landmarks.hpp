@@ -3,6 +3,9 @@
 // (base meshes, ICT's neutral) are symmetric to the last digit while the
 // detector finds each side's landmarks on its own, a few millimetres apart;
 // a rig placed from those would smile lopsided on a symmetric face.
+#include <string>
+#include <vector>
+
 #include "facerig/frame.hpp"
 #include "facerig/landmarks.hpp"
 
@@ -29,6 +32,14 @@ ExactMirror exact_mirror(const Mesh& mesh, const Topology& topo, const std::vect
 // mirror image (a missing partner by the mirror image of the one found),
 // midline points moved onto the plane. Vertex indices are kept.
 Landmarks mirror_averaged(const Landmarks& landmarks, const ExactMirror& mirror);
+
+// An eye whose corners are missing, or lie closer together than
+// kLeastEyeWidth of the head's width, takes the mirror image (across the frame's
+// mid-plane) of the other eye's corners, with a note in `notes`. Both eyes
+// so: the landmarks as they are. Why: the muscles round the eye and the
+// lids are placed from both of its corners, and a coarse head (ICT 7006
+// decimated to a seventh) had one eye's found on one vertex: no rig at all.
+Landmarks with_eye_corners(const Landmarks& landmarks, const HeadFrame& frame, std::vector<std::string>& notes);
 
 // The frame with its left axis the mirror plane's normal and its nose tip on
 // the plane (up and front turned the least to stay orthonormal), so that
