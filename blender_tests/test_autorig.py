@@ -75,7 +75,7 @@ class AutoRigTest(RiggedSampleHead):
             self.assertIn("FaceRig_" + muscle, keys)
         self.assertGreaterEqual(len(self.native.muscle_names), 30)
         for side in "LR":
-            for k in range(1, 5):
+            for k in range(1, api.OPTIONS["blink_steps"] + 1):
                 self.assertIn("FaceRig_blink_%s_%d" % (side, k), keys)
         with open(os.path.join(helpers.ROOT, "native", "data", "arkit.json")) as f:
             arkit = json.load(f)["presets"]

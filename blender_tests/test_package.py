@@ -148,7 +148,7 @@ class DefaultsTest(unittest.TestCase):
         self.assertIsNone(bpy.context.preferences.addons.get(preferences.ADDON_NAME))
         self.assertEqual(preferences.defaults(), {
             "use_colour": True, "use_axis_hint": True, "arkit_shapes": True,
-            "blink_steps": 4, "preset_actions": True, "pictures": True})
+            "blink_steps": 8, "preset_actions": True, "pictures": True})
 
     def test_properties_match_the_table(self):
         helpers.fresh_scene()

@@ -19,10 +19,10 @@ import rig_checks  # noqa: E402
 
 # Checks a head does not meet yet, each with the bound it must still keep
 # (so a regression fails) and why. Everything else must pass outright.
-KNOWN_SHORTFALLS = {
-    # One by the inner eye corner in eyeSquintLeft (orbicularis oculi over a fifth of a blink).
-    ("ict_7216_0.obj", "arkit_no_flip"): (1, "triangle folded in eyeSquintLeft"),
-}
+# (ICT 7216's eyeSquintLeft, a sliver by the inner eye corner that a fifth
+# of a blink turned over, was one until the lids' way was mended at every
+# sixteenth of a blink.)
+KNOWN_SHORTFALLS = {}
 
 def check_head(test, path, symmetric=False, jitter=0.0, seed=1, with_blink=True, with_arkit=True):
     """Every check passes (with_blink: a blink on top of each expression too;

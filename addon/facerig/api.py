@@ -33,7 +33,8 @@ OPTIONS = {
     "up": None, "front": None,  # explicit axis hints in the object's local space (override the above)
     "texture_models": None,    # a `facerig train-texture` file; None: the built-in models
     "arkit_shapes": True,      # the 52 ARKit-named shape keys
-    "blink_steps": 4,          # in-between keys per blink, so the lid follows the eyeball's curve
+    "blink_steps": 8,          # in-between keys per blink, so the lid follows the eyeball's curve
+                               # (8: each on a knot of the lid's mended way, eyelids.hpp)
     "preset_actions": True,    # an Action per preset
     "pictures": True,          # curvature colour attributes and the muscle curve object
     "presets": None,           # a presets JSON file; None: the add-on's presets.json

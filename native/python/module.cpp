@@ -302,7 +302,7 @@ py::dict eyelid_of(const Eyelid& e) {
   out["slide"] = double_array(e.slide);
   out["widen_turn"] = double_array(e.widen_turn);
   out["path_vertices"] = int_array(e.path_vertices);
-  py::array_t<double> path({static_cast<py::ssize_t>(e.path_vertices.size()), py::ssize_t{kPathKnots}, py::ssize_t{3}});
+  py::array_t<double> path({static_cast<py::ssize_t>(e.path_vertices.size()), py::ssize_t{e.path_knots}, py::ssize_t{3}});
   for (size_t i = 0; i < e.path_offsets.size(); ++i)
     for (int c = 0; c < 3; ++c) path.mutable_data()[3 * i + c] = e.path_offsets[i][c];
   out["path_offsets"] = path;

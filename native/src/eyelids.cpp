@@ -1383,13 +1383,14 @@ void mend_path(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
                const EyelidOptions& o) {
   lid.path_vertices.clear();
   lid.path_offsets.clear();
+  lid.path_knots = kPathKnots;
   if (o.mend_rounds <= 0 || lid.vertices.empty()) return;
   const auto [movable, tris] = mendable(lid, mesh, topo, skin);
   auto constrain = [&](int v, const Vec3& p) { return kept_off_eyeball(lid, mesh, o, v, p - lid.centre); };
   std::vector<Points> moved;  // per knot, by representative
-  for (int k = 1; k <= kPathKnots; ++k) {
+  for (int k = 1; k <= lid.path_knots; ++k) {
     Points x = mesh.vertices;
-    blink(x, lid, double(k) / (kPathKnots + 1));
+    blink(x, lid, double(k) / (lid.path_knots + 1));
     const Points before = x;
     if (std::any_of(tris.begin(), tris.end(), [&](const Eigen::Vector3i& t) { return faces_back(mesh.vertices, x, t); }))
       untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
@@ -1457,12 +1458,13 @@ void blink_vertex(Points& x, const Eyelid& lid, size_t i, double amount) {
 // and beyond) added to x.
 void add_path(Points& x, const Eyelid& lid, double amount) {
   if (!(amount > 0 && amount < 1) || lid.path_vertices.empty()) return;
-  const double at = amount * (kPathKnots + 1);
-  const int k = std::min(static_cast<int>(at), kPathKnots);  // between knots k and k + 1 (0 and kPathKnots + 1: none)
+  const int n = lid.path_knots;
+  const double at = amount * (n + 1);
+  const int k = std::min(static_cast<int>(at), n);  // between knots k and k + 1 (0 and n + 1: none)
   const double t = at - k;
   for (size_t i = 0; i < lid.path_vertices.size(); ++i) {
-    const Vec3* knots = &lid.path_offsets[i * kPathKnots];
-    const Vec3 from = k >= 1 ? knots[k - 1] : Vec3::Zero(), to = k < kPathKnots ? knots[k] : Vec3::Zero();
+    const Vec3* knots = &lid.path_offsets[i * static_cast<size_t>(n)];
+    const Vec3 from = k >= 1 ? knots[k - 1] : Vec3::Zero(), to = k < n ? knots[k] : Vec3::Zero();
     x.row(lid.path_vertices[i]) += ((1 - t) * from + t * to).transpose();
   }
 }

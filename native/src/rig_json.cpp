@@ -43,7 +43,8 @@ Json eyelid_json(const Eyelid& e) {
           {"centre_from", e.centre_from},  {"eyeball_parts", e.eyeball_parts},
           {"vertices", e.vertices},        {"turn_radians", e.turn},      {"stretch", e.stretch}, {"slide", e.slide},
           {"widen_turn_radians", e.widen_turn},
-          {"path_vertices", e.path_vertices},      {"path_offsets", vecs(e.path_offsets)},
+          {"path_knots", e.path_knots},    {"path_vertices", e.path_vertices},
+          {"path_offsets", vecs(e.path_offsets)},
           {"hold_vertices", e.hold_vertices}, {"hold", e.hold},
           {"upper_rim", e.upper_rim},
           {"lower_rim", e.lower_rim},      {"note", e.note}};
@@ -65,6 +66,7 @@ Eyelid eyelid_from(const Json& j) {
   if (j.contains("widen_turn_radians")) e.widen_turn = j.at("widen_turn_radians").get<std::vector<double>>();
   // (optional: older rigs' lids go straight their way)
   if (j.contains("path_vertices")) {
+    e.path_knots = j.value("path_knots", kOldPathKnots);
     e.path_vertices = j.at("path_vertices").get<std::vector<int>>();
     for (const Json& p : j.at("path_offsets")) e.path_offsets.push_back(vec(p));
   }
@@ -213,8 +215,10 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
       check_indices(e->vertices, e->stretch.size(), n, "eyelids");
       check_indices(e->vertices, e->slide.size(), n, "eyelids");
       if (!e->widen_turn.empty()) check_indices(e->vertices, e->widen_turn.size(), n, "eyelids");
-      check_indices(e->path_vertices, e->path_offsets.size() / kPathKnots, n, "eyelid paths");
-      if (e->path_offsets.size() % kPathKnots) throw InputError("rig file: eyelid paths have a value count unlike their vertex count");
+      if (e->path_knots < 1) throw InputError("rig file: eyelid paths need at least one knot");
+      const size_t knots = static_cast<size_t>(e->path_knots);
+      check_indices(e->path_vertices, e->path_offsets.size() / knots, n, "eyelid paths");
+      if (e->path_offsets.size() % knots) throw InputError("rig file: eyelid paths have a value count unlike their vertex count");
       check_indices(e->hold_vertices, e->hold.size(), n, "eyelid holds");
       check_indices(e->upper_rim, e->upper_rim.size(), n, "eyelid rim");
       check_indices(e->lower_rim, e->lower_rim.size(), n, "eyelid rim");

@@ -6,6 +6,8 @@
 #include <random>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "facerig/eyelids.hpp"
 #include "facerig/face_rig.hpp"
 #include "facerig/rig_json.hpp"
@@ -435,13 +437,14 @@ TEST(Eyelids, OpeningWiderThanModelledTurnsNothingOver) {
 TEST(Eyelids, HalfWayClosedNothingTurnsOverEither) {
   // MakeHuman's coarse head: its full blink folds nothing, but each lid
   // vertex goes its own way there, and on the way 2-6 triangles of the
-  // upper lids turned over (a blink of 0.6-0.9). The way is mended at a
-  // quarter, a half and three quarters (where the add-on's blink keys lie).
+  // upper lids turned over (a blink of 0.6-0.9). The way is mended at every
+  // sixteenth (the add-on's blink keys lie on those).
   FACERIG_REQUIRE_HEAD(kMakeHuman);
   const Mesh& mesh = *load_head(kMakeHuman);
   const FaceRig rig = build_face_rig(mesh, detect_as_in_file(kMakeHuman));
   for (const Eyelid* lid : {&rig.eyelids.left, &rig.eyelids.right}) {
     ASSERT_FALSE(lid->vertices.empty());
+    ASSERT_EQ(lid->path_knots, kPathKnots);
     ASSERT_EQ(lid->path_offsets.size(), kPathKnots * lid->path_vertices.size());
   }
   int straight_folds = 0;
@@ -472,6 +475,24 @@ TEST(Eyelids, HalfWayClosedNothingTurnsOverEither) {
   Pose half;
   half.blink_L = half.blink_R = 0.6;
   EXPECT_TRUE(evaluate(back, mesh.vertices, half).isApprox(evaluate(rig, mesh.vertices, half), 1e-9));
+  // A rig file written when the way had 3 knots (1/4, 1/2, 3/4) and did not
+  // say so reads with 3: here the knots of this rig at those blinks.
+  static_assert((kPathKnots + 1) % (kOldPathKnots + 1) == 0, "the old knots are among the new");
+  auto old = nlohmann::json::parse(rig_to_json(rig));
+  const int every = (kPathKnots + 1) / (kOldPathKnots + 1);
+  for (const char* side : {"L", "R"}) {
+    auto& lid = old["eyelids"][side];
+    lid.erase("path_knots");
+    nlohmann::json kept = nlohmann::json::array();
+    for (size_t i = 0; i < lid["path_offsets"].size(); ++i)
+      if ((i % kPathKnots + 1) % every == 0) kept.push_back(lid["path_offsets"][i]);
+    lid["path_offsets"] = kept;
+  }
+  const FaceRig three = rig_from_json(old.dump(), mesh);
+  EXPECT_EQ(three.eyelids.left.path_knots, kOldPathKnots);
+  Pose quarter;
+  quarter.blink_L = quarter.blink_R = 0.25;
+  EXPECT_TRUE(evaluate(three, mesh.vertices, quarter).isApprox(evaluate(rig, mesh.vertices, quarter), 1e-9));
 }
 
 TEST(Eyelids, AnEyeModelledClosedHasNothingToClose) {

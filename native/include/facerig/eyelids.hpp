@@ -65,9 +65,14 @@ struct EyelidOptions {
   double widest = 0.5;
 };
 
-// How many blinks between open and closed a lid's way is mended at (evenly
-// spaced: 1/4, 1/2, 3/4, where the add-on's blink keys lie by default).
-constexpr int kPathKnots = 3;
+// How many blinks between open and closed a lid's way is mended at, evenly
+// spaced (every 1/16: the add-on's blink keys, every 1/8 by default, lie on
+// knots). Between knots the way is not mended: with 3 knots (every 1/4), 50
+// of 192 ICT heads turned 1-5 triangles over somewhere between them
+// (blinked by 0.05, 0.1, ... 0.95), with 7 28, with 15 16.
+constexpr int kPathKnots = 15;
+// Rig files that do not say how many knots their lids have were written with this many.
+constexpr int kOldPathKnots = 3;
 
 struct Eyelid {
   Vec3 centre = Vec3::Zero();  // the turns' pivot: the eyeball's centre
@@ -83,10 +88,12 @@ struct Eyelid {
   // vertex by -a * widen_turn); empty (older rigs): the full blink's turns.
   std::vector<double> widen_turn;
   // Skin vertices whose way to closed is mended (mend_path), and for each
-  // kPathKnots offsets, at a blink of 1/4, 1/2 and 3/4 (linear between
-  // them, none at 0 and 1): [vertex 0 at 1/4, at 1/2, at 3/4, vertex 1 ...].
+  // path_knots offsets, at a blink of 1, 2, ... path_knots times
+  // 1 / (path_knots + 1) (linear between them, none at 0 and 1):
+  // [vertex 0 at the first knot, at the second, ..., vertex 1 ...].
   std::vector<int> path_vertices;
   std::vector<Vec3> path_offsets;
+  int path_knots = kPathKnots;
   // Skin vertices (the lid's and round it) and, one each, the share of the
   // muscles' pull on them a full blink holds back (blink_over): 1 on the
   // rims, between them and near them, fading away from them.
