@@ -176,6 +176,13 @@ class SharedHeadsRigTest(unittest.TestCase):
         for obj, _ in helpers.ict_textured_heads((7208, 7216)):
             check_head(self, obj)
 
+    def test_an_identity_whose_squint_folded_with_its_partial_blink_passes(self):
+        # 7602's eyeSquintRight (orbicularis oculi with a fifth of a blink)
+        # turned 2 triangles by the eye over that neither turns alone, until
+        # the muscles were unfolded with the lids blinking after them.
+        for obj, _ in helpers.ict_textured_heads((7602,)):
+            check_head(self, obj)
+
     def test_an_identity_whose_arkit_mouth_shapes_folded_passes(self):
         # 7423's mouthStretchRight (risorius with a little depressor anguli
         # oris) folded 1-3 triangles while the rig was built for the presets

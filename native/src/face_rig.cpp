@@ -131,16 +131,17 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
   if (mirror.found)
     rig.notes.push_back("the skin is mirror-symmetric: landmark pairs averaged with their mirror images, the frame "
                         "put on the mirror plane");
-  // (the jaw first: it turns the muscles' skin after them where an expression opens it)
+  // (the jaw and the lids first: they move the muscles' skin after them
+  // where an expression opens the jaw or blinks)
   rig.jaw = build_jaw(mesh, topo, skin, used, rig.frame, o.jaw, edge);
-  rig.muscles =
-      build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr, o.expressions, &rig.jaw);
   const int rounds = o.smoothing_rounds >= 0
                          ? o.smoothing_rounds
                          : smoothing_rounds(bending_correlation(mesh, topo, vertex_normals(mesh, topo)), NoiseOptions{});
   const Points smoothed = rounds > 0 ? taubin_smoothed(mesh, topo, rounds) : Points();
   rig.eyelids = build_eyelids(mesh, topo, skin, used, rig.frame, o.eyelids, mirror.found ? &mirror : nullptr,
                               rounds > 0 ? &smoothed : nullptr);
+  rig.muscles = build_muscle_rig(mesh, topo, skin, used, rig.frame, mirror.found ? &mirror : nullptr, o.expressions,
+                                 &rig.jaw, &rig.eyelids);
   rig.landmarks = rig.muscles.muscles.placed;
   for (const auto& [k, h] : {std::pair{Landmark::jaw_hinge_L, rig.jaw.hinge_L}, std::pair{Landmark::jaw_hinge_R, rig.jaw.hinge_R}})
     if (!rig.landmarks[k].found) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <iterator>
 #include <map>
+#include <optional>
+#include <tuple>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -78,6 +80,7 @@ struct Together {
   std::vector<double> contractions;
   size_t held = 0;
   double jaw = 0;  // radians: the expression opens the jaw too
+  double blink_L = 0, blink_R = 0;  // and blinks (the lids turn the skin after the muscles)
   // Known to fold nothing as the fields are: runs only once another set has
   // eased one of them.
   bool clean = false;
@@ -137,18 +140,56 @@ std::vector<Together> expressions_together(std::vector<MuscleField>& fields, con
     std::stable_sort(used.begin(), used.end(),
                      [](const auto& a, const auto& b) { return std::abs(a.first) > std::abs(b.first); });
     Together t;
-    for (const auto& [name, value] : p.controls)
+    for (const auto& [name, value] : p.controls) {
       if (name == kJawControl) t.jaw += jaw_radians(value);
+      if (name == kBlinkLeftControl) t.blink_L += value;
+      if (name == kBlinkRightControl) t.blink_R += value;
+    }
     for (const auto& [value, f] : used) {
       t.fields.push_back(f);
       t.contractions.push_back(value);
       if (std::abs(value) == std::abs(used.front().first)) ++t.held;
     }
     if (t.held == used.size()) t.held = 0;  // (no helpers: all of them give way alike)
-    if (t.fields.size() >= 2 || (t.jaw != 0 && !t.fields.empty())) sets.push_back(std::move(t));
+    const bool after = t.jaw != 0 || t.blink_L != 0 || t.blink_R != 0;
+    if (t.fields.size() >= 2 || (after && !t.fields.empty())) sets.push_back(std::move(t));
   }
   return sets;
 }
+
+// Where evaluate takes a vertex after the muscles have moved it to p: the
+// lids' blinks (as blink_over: a lid vertex goes where the blink takes it at
+// rest, plus the muscles' pull; held skin keeps 1 - blink * hold of the
+// pull), then the jaw's turn.
+class AfterMuscles {
+ public:
+  AfterMuscles(const Mesh& mesh, const JawRig* jaw, double angle, const EyelidRig* lids, double blink_L,
+               double blink_R)
+      : rest_(mesh.vertices) {
+    if (lids && (blink_L != 0 || blink_R != 0)) {
+      blinked_ = mesh.vertices;
+      keep_.assign(static_cast<size_t>(mesh.vertices.rows()), 1.0);
+      for (const auto& [lid, amount] : {std::pair{&lids->left, blink_L}, std::pair{&lids->right, blink_R}}) {
+        blink_over(blinked_, mesh.vertices, *lid, amount);
+        for (size_t i = 0; i < lid->hold_vertices.size(); ++i)
+          keep_[static_cast<size_t>(lid->hold_vertices[i])] *= 1 - amount * lid->hold[i];
+      }
+    }
+    if (jaw && angle != 0) turn_.emplace(*jaw, static_cast<int>(mesh.vertices.rows()), angle);
+  }
+  Vec3 operator()(int v, const Vec3& p) const {
+    const Vec3 q = keep_.empty() ? p
+                                 : Vec3(blinked_.row(v).transpose() +
+                                        keep_[static_cast<size_t>(v)] * (p - rest_.row(v).transpose()));
+    return turn_ ? (*turn_)(v, q) : q;
+  }
+
+ private:
+  const Points& rest_;
+  Points blinked_;            // the rest blinked (none without blinks)
+  std::vector<double> keep_;  // by vertex: the share of the pull the blinks keep
+  std::optional<JawTurn> turn_;
+};
 
 // Whether muscles contracted together turn any triangle they reach over:
 // the quick test before unfold_fields, which sets up for mending and costs
@@ -158,9 +199,10 @@ std::vector<Together> expressions_together(std::vector<MuscleField>& fields, con
 // the vertices it reaches.
 class FoldTest {
  public:
-  FoldTest(const Mesh& mesh, const Topology& topo, const std::vector<MuscleField>& fields, const JawRig* jaw)
+  FoldTest(const Mesh& mesh, const Topology& topo, const std::vector<MuscleField>& fields, const JawRig* jaw,
+           const EyelidRig* lids)
       : mesh_(mesh), x_(mesh.vertices), seen_(static_cast<size_t>(mesh.triangles.rows()), 0),
-        rest_normal_(static_cast<size_t>(mesh.triangles.rows())), jaw_(jaw) {
+        rest_normal_(static_cast<size_t>(mesh.triangles.rows())), jaw_(jaw), lids_(lids) {
     for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) rest_normal_[static_cast<size_t>(t)] = normal(mesh.vertices, t);
     for (const MuscleField& f : fields) {
       std::vector<int>& list = triangles_[&f];
@@ -189,53 +231,61 @@ class FoldTest {
           reached_.push_back(tri);
         }
     }
-    // (as turned_over, with the rest normals worked out once; with the jaw,
-    // what it turns over on its own is not the muscles')
-    const JawOpened* opened = jaw_ && t.jaw != 0 ? &jaw_opened(t.jaw) : nullptr;
+    // (as turned_over, with the rest normals worked out once; with the lids
+    // or the jaw after them, what those turn over on their own is not the
+    // muscles')
+    const Afterwards* then = has_after(t) ? &afterwards(t) : nullptr;
     const bool any = std::any_of(reached_.begin(), reached_.end(), [&](int tri) {
       const Vec3& before = rest_normal_[static_cast<size_t>(tri)];
       if (!(before.squaredNorm() > 0)) return false;
-      if (!opened) return before.dot(normal(x_, tri)) <= 0;
-      return !opened->folds_alone(tri) && before.dot(turned_normal(x_, tri, opened->turn)) <= 0;
+      if (!then) return before.dot(normal(x_, tri)) <= 0;
+      return !then->folds_alone(tri) && before.dot(after_normal(x_, tri, then->after)) <= 0;
     });
     for (const MuscleField* f : t.fields)
       for (int v : f->vertices) x_.row(v) = mesh_.vertices.row(v);
     return any;
   }
 
-  // The jaw opened by `angle` (radians), worked out once an angle.
-  const JawTurn& jaw_turn(double angle) { return jaw_opened(angle).turn; }
+  // Whether the lids or the jaw move the set's skin after its muscles.
+  bool has_after(const Together& t) const {
+    return (jaw_ && t.jaw != 0) || (lids_ && (t.blink_L != 0 || t.blink_R != 0));
+  }
+  // What they do then, worked out once a jaw angle and blinks.
+  const AfterMuscles& after(const Together& t) { return afterwards(t).after; }
 
  private:
   Vec3 normal(const Points& x, Eigen::Index t) const { return triangle_normal(x, mesh_.triangles.row(t).transpose()); }
-  // The normal with the jaw turned after x.
-  Vec3 turned_normal(const Points& x, Eigen::Index t, const JawTurn& turn) const {
+  // The normal with `after` applied to x.
+  Vec3 after_normal(const Points& x, Eigen::Index t, const AfterMuscles& after) const {
     Vec3 c[3];
     for (int k = 0; k < 3; ++k) {
       const int v = mesh_.triangles(t, k);
-      c[k] = turn(v, x.row(v).transpose());
+      c[k] = after(v, x.row(v).transpose());
     }
     return (c[1] - c[0]).cross(c[2] - c[0]);
   }
 
-  // The jaw opened by one angle, and what that alone turns over (worked out
-  // once a triangle and angle: the expressions share a few angles).
-  struct JawOpened {
+  // What comes after the muscles for one jaw angle and blinks, and what that
+  // alone turns over (worked out once a triangle: the expressions share a
+  // few angles and blinks).
+  struct Afterwards {
     const FoldTest& test;
-    JawTurn turn;
+    AfterMuscles after;
     mutable std::vector<signed char> alone;  // by triangle: -1 not yet known
     bool folds_alone(int t) const {
       signed char& a = alone[static_cast<size_t>(t)];
-      if (a < 0) a = test.rest_normal_[static_cast<size_t>(t)].dot(test.turned_normal(test.mesh_.vertices, t, turn)) <= 0;
+      if (a < 0) a = test.rest_normal_[static_cast<size_t>(t)].dot(test.after_normal(test.mesh_.vertices, t, after)) <= 0;
       return a != 0;
     }
   };
-  const JawOpened& jaw_opened(double angle) {
-    auto found = opened_.find(angle);
-    if (found != opened_.end()) return found->second;
-    JawOpened o{*this, JawTurn(*jaw_, static_cast<int>(mesh_.vertices.rows()), angle),
-                std::vector<signed char>(static_cast<size_t>(mesh_.triangles.rows()), -1)};
-    return opened_.emplace(angle, std::move(o)).first->second;
+  const Afterwards& afterwards(const Together& t) {
+    const double jaw = jaw_ ? t.jaw : 0, left = lids_ ? t.blink_L : 0, right = lids_ ? t.blink_R : 0;
+    const auto key = std::make_tuple(jaw, left, right);
+    auto found = afterwards_.find(key);
+    if (found != afterwards_.end()) return found->second;
+    Afterwards a{*this, AfterMuscles(mesh_, jaw_, jaw, lids_, left, right),
+                 std::vector<signed char>(static_cast<size_t>(mesh_.triangles.rows()), -1)};
+    return afterwards_.emplace(key, std::move(a)).first->second;
   }
 
   const Mesh& mesh_;
@@ -246,7 +296,8 @@ class FoldTest {
   unsigned stamp_ = 0;
   std::vector<int> reached_;
   const JawRig* jaw_;
-  std::map<double, JawOpened> opened_;
+  const EyelidRig* lids_;
+  std::map<std::tuple<double, double, double>, Afterwards> afterwards_;
 };
 
 // The sets unfolded one by one, pass after pass until a pass eases nothing
@@ -254,8 +305,7 @@ class FoldTest {
 // pass did not do: the mirror pairs eased ICT 7810's left levator and its
 // pair with the alaeque nasi then folded a triangle by the nose wing, and in
 // the other order the side pairs folded 7709's again.
-void unfold_together(const std::vector<Together>& sets, FoldTest& test, const Mesh& mesh, const Topology& topo,
-                     const JawRig* jaw) {
+void unfold_together(const std::vector<Together>& sets, FoldTest& test, const Mesh& mesh, const Topology& topo) {
   // A set runs again only when another has eased one of its fields since
   // it last ran (each field's version counts its easings).
   std::unordered_map<const MuscleField*, int> version;
@@ -276,7 +326,7 @@ void unfold_together(const std::vector<Together>& sets, FoldTest& test, const Me
         std::vector<std::vector<Vec3>> before;
         for (const MuscleField* f : t.fields) before.push_back(f->displacement);
         AfterFields then;
-        if (jaw && t.jaw != 0) then = [&turn = test.jaw_turn(t.jaw)](int v, const Vec3& p) { return turn(v, p); };
+        if (test.has_after(t)) then = [&after = test.after(t)](int v, const Vec3& p) { return after(v, p); };
         unfold_fields(t.fields, t.contractions, mesh, topo, kUnfoldRounds, t.held, then);
         for (size_t m = 0; m < t.fields.size(); ++m)
           if (t.fields[m]->displacement != before[m]) ++version[t.fields[m]], eased = true;
@@ -288,9 +338,9 @@ void unfold_together(const std::vector<Together>& sets, FoldTest& test, const Me
 }
 
 // Each expression's controls that name a muscle, by the muscle's own name:
-// a name without a side stands for both sides; and its jaw angle (the jaw
-// turns the muscles' skin after them). The blinks and names of no muscle
-// drop out, and an expression without muscles.
+// a name without a side stands for both sides; and its jaw angle and blinks
+// (the lids and the jaw move the muscles' skin after them). Names of no
+// muscle drop out, and an expression without muscles.
 std::vector<Preset> muscles_of(const std::vector<Preset>& expressions, const FaceMuscles& muscles) {
   std::vector<std::string> names;
   for (const LinearMuscle& m : muscles.linear) names.push_back(m.name);
@@ -305,15 +355,19 @@ std::vector<Preset> muscles_of(const std::vector<Preset>& expressions, const Fac
         if (n == name) return void(v += value);
       p.controls.emplace_back(name, value);
     };
-    double jaw = 0;
+    double jaw = 0, blink_L = 0, blink_R = 0;
     for (const auto& [control, value] : e.controls) {
       add(control, value);
       add(control + "_L", value);
       add(control + "_R", value);
       if (control == kJawControl) jaw += value;
+      if (control == kBlinkControl || control == kBlinkLeftControl) blink_L += value;
+      if (control == kBlinkControl || control == kBlinkRightControl) blink_R += value;
     }
     if (p.controls.empty()) continue;
     if (jaw != 0) p.controls.emplace_back(kJawControl, jaw);
+    if (blink_L != 0) p.controls.emplace_back(kBlinkLeftControl, blink_L);
+    if (blink_R != 0) p.controls.emplace_back(kBlinkRightControl, blink_R);
     out.push_back(std::move(p));
   }
   return out;
@@ -323,7 +377,7 @@ std::vector<Preset> muscles_of(const std::vector<Preset>& expressions, const Fac
 
 MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                            const Landmarks& landmarks, const HeadFrame& frame, const ExactMirror* mirror,
-                           const std::vector<Preset>& expressions, const JawRig* jaw) {
+                           const std::vector<Preset>& expressions, const JawRig* jaw, const EyelidRig* lids) {
   MuscleRig rig;
   rig.muscles = place_face_muscles(landmarks, frame);
   // The muscle's ends onto the skin: placed from landmarks alone they float
@@ -355,18 +409,18 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
   }
   if (mirror) mirror_right_from_left(rig.muscles.linear, *mirror);
   rig.together = muscles_of(expressions, rig.muscles);
-  rig.fields = muscle_fields(mesh, topo, skin, rig.muscles, rig.together, jaw);
+  rig.fields = muscle_fields(mesh, topo, skin, rig.muscles, rig.together, jaw, lids);
   return rig;
 }
 
 std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
                                        const FaceMuscles& muscles, const std::vector<Preset>& together,
-                                       const JawRig* jaw) {
+                                       const JawRig* jaw, const EyelidRig* lids) {
   std::vector<MuscleField> fields;
   for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
   // Each alone first; the quick test passes most as they are.
-  FoldTest test(mesh, topo, fields, jaw);
+  FoldTest test(mesh, topo, fields, jaw, lids);
   std::vector<Together> alone;
   for (MuscleField& f : fields) {
     Together t{{&f}, {1.0}, 0};
@@ -378,7 +432,7 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
   // (each alone again, once another set has eased it: eased for ICT 7423's
   // mouthStretchRight, its depressor anguli oris folded 10 triangles alone)
   for (Together& t : alone) sets.push_back(std::move(t));
-  unfold_together(sets, test, mesh, topo, jaw);
+  unfold_together(sets, test, mesh, topo);
   return fields;
 }
 

@@ -113,7 +113,7 @@ std::string rig_to_json(const FaceRig& rig) {
   for (const Preset& p : rig.muscles.together) {
     Json contracted = Json::array(), set = {{"expression", p.name}};
     for (const auto& [name, value] : p.controls)
-      if (name == kJawControl) set["jaw"] = value;
+      if (name == kJawControl || name == kBlinkLeftControl || name == kBlinkRightControl) set[name] = value;
       else contracted.push_back({name, value});
     set["muscles"] = contracted;
     together.push_back(set);
@@ -197,7 +197,8 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
       Preset p;
       p.name = t.at("expression").get<std::string>();
       for (const Json& c : t.at("muscles")) p.controls.emplace_back(c.at(0).get<std::string>(), c.at(1).get<double>());
-      if (t.contains("jaw")) p.controls.emplace_back(kJawControl, t.at("jaw").get<double>());
+      for (const char* after : {kJawControl, kBlinkLeftControl, kBlinkRightControl})
+        if (t.contains(after)) p.controls.emplace_back(after, t.at(after).get<double>());
       rig.muscles.together.push_back(std::move(p));
     }
     const Json& jaw = j.at("jaw");
@@ -233,7 +234,8 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
   }
   const Topology topo = build_topology(mesh, default_weld_tolerance(mesh));
   rig.muscles.fields =
-      muscle_fields(mesh, topo, skin_of_frame(mesh, topo, rig.frame), rig.muscles.muscles, rig.muscles.together, &rig.jaw);
+      muscle_fields(mesh, topo, skin_of_frame(mesh, topo, rig.frame), rig.muscles.muscles, rig.muscles.together, &rig.jaw,
+                    &rig.eyelids);
   return rig;
 }
 

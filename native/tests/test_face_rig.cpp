@@ -108,13 +108,14 @@ TEST(FaceRig, MusclesAreMadeToPoseTheExpressionsGivenWithoutFolds) {
   RigOptions o;
   o.expressions = parse_presets(kGrin);
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f, o);
-  // The expression's muscles by their own names, and its jaw (which turns
-  // their skin after them); the lids are not muscles.
+  // The expression's muscles by their own names, and its blinks and jaw
+  // (which move their skin after them).
   ASSERT_EQ(rig.muscles.together.size(), 1u);
   std::map<std::string, double> together(rig.muscles.together[0].controls.begin(), rig.muscles.together[0].controls.end());
   EXPECT_EQ(together, (std::map<std::string, double>{{"zygomatic_major_L", 2}, {"zygomatic_major_R", 2},
                                                      {"orbicularis_oculi_L", 1}, {"orbicularis_oculi_R", 1},
-                                                     {"buccinator_L", 1}, {"buccinator_R", 1}, {"jaw", 10}}));
+                                                     {"buccinator_L", 1}, {"buccinator_R", 1}, {"jaw", 10},
+                                                     {"blink_L", 1}, {"blink_R", 1}}));
   const Preset& grin = o.expressions[0];
   ASSERT_GT(turned_over_count(b.mesh, evaluate(plain, b.mesh.vertices, muscles_only(plain, grin))), 0);
   EXPECT_EQ(turned_over_count(b.mesh, evaluate(rig, b.mesh.vertices, muscles_only(rig, grin))), 0);

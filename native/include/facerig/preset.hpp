@@ -18,6 +18,9 @@ struct Preset {
 };
 
 inline constexpr const char* kJawControl = "jaw";
+inline constexpr const char* kBlinkControl = "blink";
+inline constexpr const char* kBlinkLeftControl = "blink_L";
+inline constexpr const char* kBlinkRightControl = "blink_R";
 // The jaw control's value (degrees) as the jaw's angle (radians).
 inline double jaw_radians(double degrees) { return degrees * M_PI / 180.0; }
 
