@@ -1387,20 +1387,37 @@ void mend_path(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
   if (o.mend_rounds <= 0 || lid.vertices.empty()) return;
   const auto [movable, tris] = mendable(lid, mesh, topo, skin);
   auto constrain = [&](int v, const Vec3& p) { return kept_off_eyeball(lid, mesh, o, v, p - lid.centre); };
-  std::vector<Points> moved;  // per knot, by representative
-  for (int k = 1; k <= lid.path_knots; ++k) {
-    Points x = mesh.vertices;
-    blink(x, lid, double(k) / (lid.path_knots + 1));
-    const Points before = x;
+  // Only the lid's vertices and the skin that may mend change: those go
+  // back to rest for each knot, and only the mendable ones' offsets are
+  // kept (copying and subtracting the whole mesh at each of 15 knots cost
+  // an ICT head's rig as much as the mending).
+  const int n = topo.vertex_count();
+  std::vector<int> mended, index(static_cast<size_t>(n), -1), reset(lid.vertices);
+  for (int v = 0; v < n; ++v) {
+    const int r = topo.representative[v];
+    if (!movable[r]) continue;
+    reset.push_back(v);
+    if (r == v) index[v] = static_cast<int>(mended.size()), mended.push_back(v);
+  }
+  const size_t m = mended.size();
+  std::vector<Vec3> moved(m * static_cast<size_t>(lid.path_knots)), before(m);  // moved[k * m + i]
+  Points x = mesh.vertices;
+  for (int k = 0; k < lid.path_knots; ++k) {
+    for (int v : reset) x.row(v) = mesh.vertices.row(v);
+    blink(x, lid, double(k + 1) / (lid.path_knots + 1));
+    for (size_t i = 0; i < m; ++i) before[i] = x.row(mended[i]).transpose();
     if (std::any_of(tris.begin(), tris.end(), [&](const Eigen::Vector3i& t) { return faces_back(mesh.vertices, x, t); }))
       untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
-    moved.push_back(x - before);
+    for (size_t i = 0; i < m; ++i) moved[static_cast<size_t>(k) * m + i] = x.row(mended[i]).transpose() - before[i];
   }
-  for (int v = 0; v < topo.vertex_count(); ++v) {
-    const int r = topo.representative[v];
-    if (std::none_of(moved.begin(), moved.end(), [&](const Points& d) { return d.row(r).squaredNorm() > 0; })) continue;
+  for (int v = 0; v < n; ++v) {
+    const int i = index[static_cast<size_t>(topo.representative[v])];
+    if (i < 0) continue;
+    bool any = false;
+    for (int k = 0; k < lid.path_knots; ++k) any |= moved[static_cast<size_t>(k) * m + static_cast<size_t>(i)].squaredNorm() > 0;
+    if (!any) continue;
     lid.path_vertices.push_back(v);
-    for (const Points& d : moved) lid.path_offsets.push_back(d.row(r).transpose());
+    for (int k = 0; k < lid.path_knots; ++k) lid.path_offsets.push_back(moved[static_cast<size_t>(k) * m + static_cast<size_t>(i)]);
   }
 }
 
