@@ -1498,7 +1498,7 @@ void blink_over(Points& x, const Points& rest, const Eyelid& lid, double amount)
   if (amount == 0) return;
   for (size_t i = 0; i < lid.hold_vertices.size(); ++i) {
     const int v = lid.hold_vertices[i];
-    x.row(v) = rest.row(v) + (1 - amount * lid.hold[i]) * (x.row(v) - rest.row(v));
+    x.row(v) = rest.row(v) + pull_kept(lid, i, amount) * (x.row(v) - rest.row(v));
   }
   for (size_t i = 0; i < lid.vertices.size(); ++i) {
     const int v = lid.vertices[i];

@@ -82,15 +82,16 @@ Landmarks with_eye_corners(const Landmarks& l, const HeadFrame& f, std::vector<s
     return l[e.inner].found && l[e.outer].found &&
            (l[e.inner].position - l[e.outer].position).norm() >= kLeastEyeWidth * f.width;
   };
+  ExactMirror mid_plane;  // the frame's
+  mid_plane.point = f.nose;
+  mid_plane.normal = f.left;
   Landmarks out = l;
   for (int side = 0; side < 2; ++side) {
     const Eye &eye = eyes[side], &other = eyes[1 - side];
     if (whole(eye) || !whole(other)) continue;
     for (const auto& [to, from] : {std::pair{eye.inner, other.inner}, std::pair{eye.outer, other.outer}}) {
-      Vec3 p = f.local(l[from].position);
-      p.x() = -p.x();
       out[to].found = true;
-      out[to].position = f.world(p);
+      out[to].position = reflect(l[from].position, mid_plane);
       out[to].vertex = -1;
       out[to].confidence = 0;
       out[to].reason = "estimated";

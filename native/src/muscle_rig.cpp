@@ -172,7 +172,7 @@ class AfterMuscles {
       for (const auto& [lid, amount] : {std::pair{&lids->left, blink_L}, std::pair{&lids->right, blink_R}}) {
         blink_over(blinked_, mesh.vertices, *lid, amount);
         for (size_t i = 0; i < lid->hold_vertices.size(); ++i)
-          keep_[static_cast<size_t>(lid->hold_vertices[i])] *= 1 - amount * lid->hold[i];
+          keep_[static_cast<size_t>(lid->hold_vertices[i])] *= pull_kept(*lid, i, amount);
       }
     }
     if (jaw && angle != 0) turn_.emplace(*jaw, static_cast<int>(mesh.vertices.rows()), angle);

@@ -156,6 +156,9 @@ void blink(Points& positions, const Eyelid& lid, double amount);
 // -hold times the muscle's field, driven by the product of the two
 // controls) give the same.
 void blink_over(Points& positions, const Points& rest, const Eyelid& lid, double amount);
+// The share of the muscles' pull on held vertex i (lid.hold_vertices[i])
+// that blink_over keeps at `amount`.
+inline double pull_kept(const Eyelid& lid, size_t i, double amount) { return 1 - amount * lid.hold[i]; }
 
 // How far from closed the eye is at `positions`: the largest distance between
 // the upper and the lower rim (polylines in axis order) at the same place
