@@ -109,6 +109,7 @@ class Face {
 
 struct Shape {
   double zone_degrees, share, reach, strength;
+  double along_skin = 0;
 };
 
 LinearMuscle linear(const Face& face, const std::string& name, const Vec3& origin, const Vec3& insertion,
@@ -122,6 +123,7 @@ LinearMuscle linear(const Face& face, const std::string& name, const Vec3& origi
   m.falloff_start = s.share * length;
   m.falloff_end = s.reach * length;
   m.strength = s.strength;
+  m.along_skin = s.along_skin;
   return m;
 }
 
@@ -205,13 +207,23 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // Wide cones: the bellies overlap into one sheet, so the brow rises as a
   // whole instead of in three kinks. The skin moves most at the brow itself
   // (c = 1) and the upper lid below it follows (reach 1.4).
-  const Shape brow_lift{40, 1.0, 1.4, 0.10};
+  // The frontalis has no bony origin: it pulls the skin up over the skull's
+  // curve, not along the chord to its origin, which dives into the head
+  // (on ICT's heads 46-55 % of the straight pull's motion went across the
+  // skin, 27-42 % of the artist's browInnerUp). Bending the pull halfway to
+  // the skin (kSkullSlide) brought browInnerUp's cosine from 0.726 to 0.760
+  // (mean over ICT 7000-7011, least 0.688 -> 0.732; over 7100-7109, not
+  // used to choose it, 0.728 -> 0.762, least 0.743). Bent fully (by each
+  // vertex's own normal, measured in Python): 0.740, least 0.676 (the
+  // brow's skin does ride forwards a little over the ridge).
+  constexpr double kSkullSlide = 0.5;
+  const Shape brow_lift{40, 1.0, 1.4, 0.10, kSkullSlide};
   add("frontalis_inner", bi + face.offset(s, 0, 0.28, -0.03), bi, brow_lift);
   add("frontalis_major", bm + face.offset(s, 0, 0.28, -0.03), bm, brow_lift);
-  add("frontalis_outer", bo + face.offset(s, -0.02, 0.26, -0.03), bo, {40, 1.0, 1.4, 0.18});
+  add("frontalis_outer", bo + face.offset(s, -0.02, 0.26, -0.03), bo, {40, 1.0, 1.4, 0.18, kSkullSlide});
   const Vec3 between = lerp(bi, bm, 0.5);
   add("frontalis_secondary", between + face.offset(s, 0, 0.20, -0.02), between + face.offset(s, 0, 0.04, 0),
-      {20, 0.7, 1.2, 0.10});
+      {20, 0.7, 1.2, 0.10, kSkullSlide});
   // Corrugator: from the bone at the nose's root, medial to and below the
   // inner brow, to the brow's inner end (moving most there, c = 1; its cone
   // covers the brow's inner half): draws the brows together and down. Short:

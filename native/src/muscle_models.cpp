@@ -12,9 +12,18 @@ bool beyond_bound(const LinearMuscle& m, const Vec3& p) {
   return (p - m.bound_point).dot(m.bound_normal) < -m.bound_margin * t * t;
 }
 
+// The unit pull u bent towards the skin's surface (normal n) by `share`.
+Vec3 along_skin(const Vec3& u, const Vec3& n, double share) {
+  const Vec3 along = u - share * u.dot(n) * n;
+  // (zero only for a full bend of a pull straight across the skin: there
+  // the straight pull is the only direction there is)
+  return along.squaredNorm() > 0 ? Vec3(along.normalized()) : u;
+}
+
 }  // namespace
 
-MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed) {
+MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed,
+                         const SkinNormal& skin_normal) {
   const Vec3 axis = m.insertion - m.origin;
   const double length = axis.norm();
   if (!(length > 0)) throw InputError("muscle '" + m.name + "' has no length (origin = insertion)");
@@ -23,6 +32,11 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
   if (!(m.zone_angle > 0)) throw InputError("muscle '" + m.name + "' needs a zone angle above 0");
   if (m.bound_normal.squaredNorm() > 0 && !(m.bound_half > 0 && m.bound_margin >= 0))
     throw InputError("muscle '" + m.name + "' needs a bound with half > 0 and margin >= 0");
+  if (!(m.along_skin >= 0 && m.along_skin <= 1))
+    throw InputError("muscle '" + m.name + "' needs along_skin between 0 and 1");
+  const bool bends = m.along_skin > 0;
+  if (bends && !skin_normal)
+    throw InputError("muscle '" + m.name + "' pulls along the skin: it needs the skin's normals");
   const Vec3 dir = axis / length;
   const double cos_zone = std::cos(m.zone_angle);
   MuscleField f;
@@ -49,7 +63,8 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
     const double amount = m.strength * length * angular * radial;
     if (amount <= 0) continue;
     f.vertices.push_back(static_cast<int>(v));
-    f.displacement.push_back(-amount * to / d);
+    f.displacement.push_back(bends ? amount * along_skin(-to / d, skin_normal(static_cast<int>(v)), m.along_skin)
+                                   : Vec3(-amount * to / d));
   }
   return f;
 }

@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "facerig/normals_at_scale.hpp"
 #include "facerig/spatial_grid.hpp"
 #include "facerig/unfold_field.hpp"
 
@@ -23,6 +24,39 @@ namespace {
 constexpr int kUnfoldRounds = 30;
 // Passes over the muscles that contract together (unfold_together).
 constexpr int kPairPasses = 4;
+// A muscle that pulls along the skin (LinearMuscle::along_skin) takes the
+// skin's normal at this share of its length (the frontalis: about 0.14 of
+// the head's width): the skull's curve, not the skin's. With normals
+// averaged evenly within 0.1 of the length, they turned with the eye
+// socket's curve and the upper lid's crease, the frontalis bellies bent
+// their pulls apart there, and surprise folded 1-5 triangles by the inner
+// eye corner or on the brow on 17 of the 192 heads checked (the scan, ICT);
+// within 0.25 on 2 of those 17, within 0.5 on none, for the same brow raise
+// (browInnerUp's cosine 0.759 / 0.760 / 0.755 on ICT 7000-7011).
+constexpr double kAlongSkinScale = 0.5;
+
+// The skin's normals for the muscles that pull along it, at the scale of
+// the shortest of them (kAlongSkinScale), over the skin within that scale
+// of where they reach (the frontalis: a quarter of the scan's skin); none
+// when no muscle does.
+std::optional<NormalsAtScale> normals_for_sliding(const Mesh& mesh, const std::vector<char>& skin,
+                                                  const Topology& topo, const std::vector<LinearMuscle>& muscles) {
+  std::vector<const LinearMuscle*> sliding;
+  double shortest = INFINITY;
+  for (const LinearMuscle& m : muscles)
+    if (m.along_skin > 0) {
+      sliding.push_back(&m);
+      shortest = std::min(shortest, (m.insertion - m.origin).norm());
+    }
+  if (sliding.empty()) return std::nullopt;
+  const double radius = kAlongSkinScale * shortest;
+  std::vector<char> around(skin.size(), 0);
+  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v)
+    for (const LinearMuscle* m : sliding)
+      around[v] |= skin[v] && (mesh.vertices.row(v).transpose() - m->origin).squaredNorm() <
+                                  (m->falloff_end + radius) * (m->falloff_end + radius);
+  return std::optional<NormalsAtScale>(std::in_place, mesh, topo, around, radius);
+}
 
 // Each right muscle (`<name>_R`) as the mirror image of its left partner:
 // mirror-averaged landmarks put both ends in mirror places, but the skin
@@ -327,7 +361,12 @@ void unfold_together(const std::vector<Together>& sets, FoldTest& test, const Me
         for (const MuscleField* f : t.fields) before.push_back(f->displacement);
         AfterFields then;
         if (test.has_after(t)) then = [&after = test.after(t)](int v, const Vec3& p) { return after(v, p); };
-        unfold_fields(t.fields, t.contractions, mesh, topo, kUnfoldRounds, t.held, then);
+        // Where the muscles it holds fold the skin among themselves, easing
+        // the others cannot mend it, so then they all give way (surprise's
+        // frontalis inner and major bellies, both at 1: the scan's upper lid
+        // by the inner eye corner with a jitter of 0.01 % of its size).
+        if (unfold_fields(t.fields, t.contractions, mesh, topo, kUnfoldRounds, t.held, then) > 0 && t.held > 0)
+          unfold_fields(t.fields, t.contractions, mesh, topo, kUnfoldRounds, 0, then);
         for (size_t m = 0; m < t.fields.size(); ++m)
           if (t.fields[m]->displacement != before[m]) ++version[t.fields[m]], eased = true;
       }
@@ -417,7 +456,10 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
                                        const FaceMuscles& muscles, const std::vector<Preset>& together,
                                        const JawRig* jaw, const EyelidRig* lids) {
   std::vector<MuscleField> fields;
-  for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin));
+  const std::optional<NormalsAtScale> normals = normals_for_sliding(mesh, skin, topo, muscles.linear);
+  SkinNormal normal;
+  if (normals) normal = [&n = *normals](int v) { return n(v); };
+  for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin, normal));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
   // Each alone first; the quick test passes most as they are.
   FoldTest test(mesh, topo, fields, jaw, lids);

@@ -26,7 +26,8 @@ Json linear_json(const LinearMuscle& m) {
             {"zone_angle_degrees", m.zone_angle / kDeg},
             {"falloff_start", m.falloff_start},
             {"falloff_end", m.falloff_end},
-            {"strength", m.strength}};
+            {"strength", m.strength},
+            {"along_skin", m.along_skin}};
   if (m.bound_normal.squaredNorm() > 0)
     j["bound"] = {{"point", vec(m.bound_point)}, {"normal", vec(m.bound_normal)}, {"across", vec(m.bound_across)},
                   {"half", m.bound_half}, {"margin", m.bound_margin}};
@@ -168,6 +169,8 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
         l.falloff_start = m.at("falloff_start").get<double>();
         l.falloff_end = m.at("falloff_end").get<double>();
         l.strength = m.at("strength").get<double>();
+        // (a rig written before muscles could pull along the skin has none that does)
+        l.along_skin = m.value("along_skin", 0.0);
         if (m.contains("bound")) {
           const Json& b = m.at("bound");
           l.bound_point = vec(b.at("point"));

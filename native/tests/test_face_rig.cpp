@@ -129,6 +129,22 @@ TEST(FaceRig, MusclesAreMadeToPoseTheExpressionsGivenWithoutFolds) {
   EXPECT_TRUE(eased);
 }
 
+TEST(FaceRig, MusclesAnExpressionContractsMostGiveWayWhereTheyFoldTheSkinAmongThemselves) {
+  // Two bellies side by side, held (the most contracted), with a helper:
+  // easing the helper alone cannot mend what the two fold together.
+  const Ball b = ball();
+  const FaceRig plain = build_face_rig(b.mesh, b.l, b.f);
+  RigOptions o;
+  o.expressions = parse_presets(R"({"presets": {"lift": {"frontalis_inner_L": 8, "frontalis_major_L": 8,
+      "frontalis_secondary_L": 0.5}}})");
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f, o);
+  const Preset& lift = o.expressions[0];
+  Preset held = lift;
+  held.controls.pop_back();
+  ASSERT_GT(turned_over_count(b.mesh, evaluate(plain, b.mesh.vertices, preset_pose(plain, held))), 0);
+  EXPECT_EQ(turned_over_count(b.mesh, evaluate(rig, b.mesh.vertices, preset_pose(rig, lift))), 0);
+}
+
 TEST(Presets, ParseAndControlsByName) {
   const Ball b = ball();
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
@@ -167,6 +183,41 @@ TEST(Presets, TheShippedTablesUseOnlyControlsTheRigHas) {
   EXPECT_EQ(load_presets(std::string(FACERIG_SOURCE_DIR) + "/native/data/arkit.json").size(), 52u);
 }
 
+// The share of a field's motion that goes across the ball's skin (radially).
+double across_the_ball(const MuscleField& f, const Points& rest) {
+  double across = 0, all = 0;
+  for (size_t i = 0; i < f.vertices.size(); ++i) {
+    const Vec3 n = rest.row(f.vertices[i]).transpose().normalized();
+    across += std::abs(f.displacement[i].dot(n));
+    all += f.displacement[i].norm();
+  }
+  return across / all;
+}
+
+const MuscleField& field_named(const FaceRig& rig, const std::string& name) {
+  for (const MuscleField& f : rig.muscles.fields)
+    if (f.name == name) return f;
+  throw std::runtime_error("no field " + name);
+}
+
+TEST(FaceRig, TheFrontalisLiftsTheBrowAlongTheForeheadNotIntoIt) {
+  const Ball b = ball();
+  const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
+  // The same muscles pulling straight at their origins, as a rig file
+  // written before muscles pulled along the skin has them.
+  auto straight = nlohmann::json::parse(rig_to_json(rig));
+  for (auto& m : straight["muscles"]) m.erase("along_skin");
+  const FaceRig waters = rig_from_json(straight.dump(), b.mesh);
+  for (const char* name : {"frontalis_inner_L", "frontalis_outer_R", "frontalis_secondary_L"}) {
+    const double bent = across_the_ball(field_named(rig, name), b.mesh.vertices);
+    const double chord = across_the_ball(field_named(waters, name), b.mesh.vertices);
+    EXPECT_GT(chord, 0.1) << name;  // the chord to the origin dives into the ball
+    EXPECT_LT(bent, 0.7 * chord) << name;
+  }
+  // Muscles that do not slide over the skull pull as Waters' do.
+  EXPECT_EQ(field_named(rig, "zygomatic_major_L").displacement, field_named(waters, "zygomatic_major_L").displacement);
+}
+
 TEST(RigJson, RoundTripPosesTheSame) {
   const Ball b = ball();
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
@@ -177,6 +228,8 @@ TEST(RigJson, RoundTripPosesTheSame) {
   add_control(p, rig, "orbicularis_oris", 0.4);
   add_control(p, rig, "jaw", 12);
   add_control(p, rig, "blink", 1);
+  EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
+  add_control(p, rig, "frontalis_inner", 0.8);  // (a muscle that pulls along the skin)
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
   Pose wide;  // (a blink below 0 widens by the lids' own turns)
   add_control(wide, rig, "blink", -0.25);

@@ -100,6 +100,28 @@ TEST(LinearMuscle, ABoundStopsItAtAPlaneGivingWayTowardsItsEnds) {
   }
 }
 
+TEST(LinearMuscle, AlongSkinBendsThePullTowardsTheSurfaceByTheSameAmount) {
+  // Skin in the plane z = 0.5 above the muscle's axis (normal +z): the
+  // straight pull to V1 dips into it.
+  LinearMuscle m = muscle();
+  const Points rest = points({{3, 0.2, 0.5}});
+  const SkinNormal up = [](int) { return Vec3(0, 0, 1); };
+  const Vec3 straight = linear_field(m, rest).displacement[0];
+  ASSERT_LT(straight.z(), -0.04);
+  for (double share : {0.5, 1.0}) {
+    m.along_skin = share;
+    const Vec3 bent = linear_field(m, rest, nullptr, up).displacement[0];
+    EXPECT_NEAR(bent.norm(), straight.norm(), 1e-12) << share;
+    // the part across the skin shrinks by the share, the part along it keeps its way
+    const Vec3 u = straight.normalized(), b = bent.normalized();
+    EXPECT_NEAR(b.z() / std::hypot(b.x(), b.y()), (1 - share) * u.z() / std::hypot(u.x(), u.y()), 1e-12) << share;
+    EXPECT_NEAR(b.y() / b.x(), u.y() / u.x(), 1e-12) << share;
+  }
+  // Where the skin has no normal (zero) the pull stays straight.
+  const SkinNormal none = [](int) { return Vec3::Zero().eval(); };
+  EXPECT_TRUE(linear_field(m, rest, nullptr, none).displacement[0].isApprox(straight, 1e-12));
+}
+
 TEST(LinearMuscle, RefusesMusclesWithoutAShape) {
   LinearMuscle m = muscle();
   m.insertion = m.origin;
@@ -110,6 +132,13 @@ TEST(LinearMuscle, RefusesMusclesWithoutAShape) {
   m = muscle();
   m.bound_normal = Vec3(0, 1, 0);
   m.bound_half = 0;
+  EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
+  // along the skin: a share outside [0, 1], or no normals to bend it by
+  m = muscle();
+  m.along_skin = 1.5;
+  const SkinNormal up = [](int) { return Vec3(0, 0, 1); };
+  EXPECT_THROW(linear_field(m, points({{1, 0, 0}}), nullptr, up), InputError);
+  m.along_skin = 0.5;
   EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
 }
 

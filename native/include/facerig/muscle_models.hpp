@@ -7,6 +7,7 @@
 // the rest pose. So a muscle is stored as its sparse field d (the vertices it
 // reaches and how far each moves at full contraction), which is exactly a
 // shape key, and any mix of contractions is a sparse sum.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,12 @@ namespace facerig {
 // zero slope, so the moved region blends into the still skin.
 // `strength` is how far the skin at the fall-off start moves at full
 // contraction, as a share of the muscle's length.
+// `along_skin` (0 to 1) bends the pull towards the skin's surface: with the
+// skin's normal n at p and u = (V1 - p) / D, the skin moves along
+// u - along_skin * (u.n) n, normalised, by the same amount. 0 is Waters'
+// straight pull. A muscle that slides the skin over the skull (the
+// frontalis, whose origin is a sheet over the skull, not a point on it)
+// does not pull the forehead into the head along the chord to its origin.
 struct LinearMuscle {
   std::string name;
   Vec3 origin = Vec3::Zero(), insertion = Vec3::UnitX();
@@ -38,6 +45,7 @@ struct LinearMuscle {
   double falloff_start = 0;  // Rs, distance from the origin
   double falloff_end = 0;    // Rf > Rs
   double strength = 0.15;
+  double along_skin = 0;
   // A muscle of one lip does not reach across the mouth's slit into the
   // other: when bound_normal is not zero, skin moves only on its side of the
   // plane through bound_point, or less than bound_margin * t^2 behind it,
@@ -72,9 +80,15 @@ struct MuscleField {
 };
 
 // The fields over the given vertices (`allowed`, when given, limits them: the
-// skin, not the teeth). Throws InputError for a muscle without length or
-// with falloff_end <= falloff_start.
-MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed = nullptr);
+// skin, not the teeth). `skin_normal(v)` is the skin's unit normal at vertex
+// v (zero where the surface has none), needed when the muscle's along_skin
+// is above 0 and asked for only at the vertices the muscle moves. Throws
+// InputError for a muscle without length, with falloff_end <=
+// falloff_start, with along_skin outside [0, 1], or with along_skin above 0
+// and no skin_normal.
+using SkinNormal = std::function<Vec3(int)>;
+MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed = nullptr,
+                         const SkinNormal& skin_normal = nullptr);
 MuscleField sphincter_field(const SphincterMuscle& m, const Points& rest, const std::vector<char>* allowed = nullptr);
 
 // rest + sum_k contractions[k] * fields[k] (contractions: one per field, any

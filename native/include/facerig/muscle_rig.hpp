@@ -43,7 +43,8 @@ MuscleRig build_muscle_rig(const Mesh& mesh, const Topology& topo, const std::ve
 // partners whose fields meet, nor each set of muscles in `together` (sided
 // names and contractions, as MuscleRig::together) contracted as it says:
 // there the muscles it contracts most stay, the others give way
-// (unfold_fields), and each muscle so eased is again made to fold nothing
+// (unfold_fields; all of them, where the ones it contracts most fold the
+// skin among themselves), and each muscle so eased is again made to fold nothing
 // alone. Where a set blinks ("blink_L", "blink_R" in `together`) and there
 // are `lids`, they blink their skin after them (as blink_over), and where it
 // opens the jaw ("jaw") and there is a `jaw`, it turns it after that, as

@@ -1,0 +1,109 @@
+#include "facerig/normals_at_scale.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+
+namespace facerig {
+
+namespace {
+
+constexpr double kNodesPerRadius = 2;
+constexpr double kMostNodesPerFace = 64;
+// Nodes beyond the vertices' bounds on each side: the spread reaches one,
+// the blur one more.
+constexpr int kPad = 2;
+
+}  // namespace
+
+NormalsAtScale::NormalsAtScale(const Mesh& mesh, const Topology& topo, const std::vector<char>& over, double radius)
+    : mesh_(mesh), topo_(topo), known_(static_cast<size_t>(mesh.vertices.rows())),
+      done_(static_cast<size_t>(mesh.vertices.rows()), 0) {
+  if (static_cast<Eigen::Index>(over.size()) != mesh.vertices.rows())
+    throw InputError("normals at a scale: the mask needs one entry per vertex");
+  if (!(radius > 0)) throw InputError("normals at a scale: the radius must be above 0");
+  // Each triangle's normal, twice its area long (turned as its patch is
+  // wound), at its centre: the surface's own normal, however finely or
+  // unevenly it is cut.
+  std::vector<std::pair<Vec3, Vec3>> faces;
+  Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i c = mesh.triangles.row(t).transpose();
+    if (!topo.winding[t] || !(over[c[0]] || over[c[1]] || over[c[2]])) continue;
+    const Vec3 centre = (mesh.vertices.row(c[0]) + mesh.vertices.row(c[1]) + mesh.vertices.row(c[2])).transpose() / 3;
+    faces.emplace_back(centre, double(topo.winding[t]) * triangle_normal(mesh.vertices, c));
+    lo = lo.cwiseMin(centre);
+    hi = hi.cwiseMax(centre);
+  }
+  if (faces.empty()) return;
+  step_ = radius / kNodesPerRadius;
+  const Vec3 size = hi - lo;
+  const double most = kMostNodesPerFace * double(faces.size());
+  auto nodes = [&] {
+    double n = 1;
+    for (int a = 0; a < 3; ++a) n *= std::floor(size[a] / step_) + 1 + 2 * kPad;
+    return n;
+  };
+  while (nodes() > most) step_ *= 1.25;
+  low_ = lo - Vec3::Constant(kPad * step_);
+  for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::floor(size[a] / step_)) + 1 + 2 * kPad;
+  sums_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], Vec3::Zero());
+  for (const auto& [centre, normal] : faces) {
+    const Vec3 u = (centre - low_) / step_;
+    const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
+    const Vec3 f = u - Vec3(i, j, k);
+    for (int c = 0; c < 8; ++c) {
+      const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+      const double w = (di ? f.x() : 1 - f.x()) * (dj ? f.y() : 1 - f.y()) * (dk ? f.z() : 1 - f.z());
+      sums_[static_cast<size_t>(node(i + di, j + dj, k + dk))] += w * normal;
+    }
+  }
+  // (1, 2, 1) / 4 along each axis; the pad keeps the sums off the edges
+  std::vector<Vec3> blurred(sums_.size());
+  for (int a = 0; a < 3; ++a) {
+    const int stride[3] = {1, dims_[0], dims_[0] * dims_[1]};
+    for (int k = 0; k < dims_[2]; ++k)
+      for (int j = 0; j < dims_[1]; ++j)
+        for (int i = 0; i < dims_[0]; ++i) {
+          const int at[3] = {i, j, k};
+          const size_t n = static_cast<size_t>(node(i, j, k));
+          Vec3 b = 2 * sums_[n];
+          if (at[a] > 0) b += sums_[n - stride[a]];
+          if (at[a] + 1 < dims_[a]) b += sums_[n + stride[a]];
+          blurred[n] = 0.25 * b;
+        }
+    sums_.swap(blurred);
+  }
+}
+
+long NormalsAtScale::node(int i, int j, int k) const {
+  if (i < 0 || j < 0 || k < 0 || i >= dims_[0] || j >= dims_[1] || k >= dims_[2]) return -1;
+  return (static_cast<long>(k) * dims_[1] + j) * dims_[0] + i;
+}
+
+Vec3 NormalsAtScale::operator()(int v) const {
+  const int r = topo_.representative[static_cast<size_t>(v)];
+  if (done_[static_cast<size_t>(r)]) return known_[static_cast<size_t>(r)];
+  done_[static_cast<size_t>(r)] = 1;
+  return known_[static_cast<size_t>(r)] = at(mesh_.vertices.row(r).transpose());
+}
+
+Vec3 NormalsAtScale::at(const Vec3& p) const {
+  if (sums_.empty()) return Vec3::Zero();
+  const Vec3 u = (p - low_) / step_;
+  if (!(u.minCoeff() >= 0)) return Vec3::Zero();  // (NaN too)
+  const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
+  const Vec3 f = u - Vec3(i, j, k);
+  Vec3 sum = Vec3::Zero();
+  for (int c = 0; c < 8; ++c) {
+    const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+    const long n = node(i + di, j + dj, k + dk);
+    if (n < 0) continue;
+    const double w = (di ? f.x() : 1 - f.x()) * (dj ? f.y() : 1 - f.y()) * (dk ? f.z() : 1 - f.z());
+    sum += w * sums_[static_cast<size_t>(n)];
+  }
+  return sum.squaredNorm() > 0 ? Vec3(sum.normalized()) : Vec3::Zero();
+}
+
+}  // namespace facerig
