@@ -22,8 +22,18 @@ Vec3 along_skin(const Vec3& u, const Vec3& n, double share) {
 
 }  // namespace
 
+VertexRuns vertex_runs(const Points& rest) {
+  VertexRuns runs;
+  for (Eigen::Index first = 0; first < rest.rows(); first += VertexRuns::kLength) {
+    const Eigen::Index n = std::min(VertexRuns::kLength, rest.rows() - first);
+    runs.low.push_back(rest.middleRows(first, n).colwise().minCoeff().transpose());
+    runs.high.push_back(rest.middleRows(first, n).colwise().maxCoeff().transpose());
+  }
+  return runs;
+}
+
 MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed,
-                         const SkinNormal& skin_normal) {
+                         const SkinNormal& skin_normal, const VertexRuns* runs) {
   const Vec3 axis = m.insertion - m.origin;
   const double length = axis.norm();
   if (!(length > 0)) throw InputError("muscle '" + m.name + "' has no length (origin = insertion)");
@@ -43,6 +53,10 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
   f.name = m.name;
   const double end2 = m.falloff_end * m.falloff_end, cos2_zone = cos_zone * cos_zone;
   for (Eigen::Index v = 0; v < rest.rows(); ++v) {
+    if (runs && v % VertexRuns::kLength == 0 && runs->distance2(static_cast<size_t>(v / VertexRuns::kLength), m.origin) >= end2) {
+      v += VertexRuns::kLength - 1;  // (the whole run lies beyond the fall-off)
+      continue;
+    }
     if (allowed && !(*allowed)[v]) continue;
     const Vec3 to = rest.row(v).transpose() - m.origin;
     // Most of the head lies beyond the fall-off or outside the cone: that

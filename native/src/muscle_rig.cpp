@@ -40,7 +40,8 @@ constexpr double kAlongSkinScale = 0.5;
 // of where they reach (the frontalis: a quarter of the scan's skin); none
 // when no muscle does.
 std::optional<NormalsAtScale> normals_for_sliding(const Mesh& mesh, const std::vector<char>& skin,
-                                                  const Topology& topo, const std::vector<LinearMuscle>& muscles) {
+                                                  const Topology& topo, const std::vector<LinearMuscle>& muscles,
+                                                  const VertexRuns& runs) {
   std::vector<const LinearMuscle*> sliding;
   double shortest = INFINITY;
   for (const LinearMuscle& m : muscles)
@@ -51,10 +52,16 @@ std::optional<NormalsAtScale> normals_for_sliding(const Mesh& mesh, const std::v
   if (sliding.empty()) return std::nullopt;
   const double radius = kAlongSkinScale * shortest;
   std::vector<char> around(skin.size(), 0);
-  for (Eigen::Index v = 0; v < mesh.vertices.rows(); ++v)
-    for (const LinearMuscle* m : sliding)
-      around[v] |= skin[v] && (mesh.vertices.row(v).transpose() - m->origin).squaredNorm() <
-                                  (m->falloff_end + radius) * (m->falloff_end + radius);
+  for (const LinearMuscle* m : sliding) {
+    const double reach = (m->falloff_end + radius) * (m->falloff_end + radius);
+    for (size_t run = 0; run < runs.low.size(); ++run) {
+      if (runs.distance2(run, m->origin) >= reach) continue;
+      const Eigen::Index first = static_cast<Eigen::Index>(run) * VertexRuns::kLength;
+      const Eigen::Index end = std::min(mesh.vertices.rows(), first + VertexRuns::kLength);
+      for (Eigen::Index v = first; v < end; ++v)
+        around[v] |= skin[v] && (mesh.vertices.row(v).transpose() - m->origin).squaredNorm() < reach;
+    }
+  }
   return std::optional<NormalsAtScale>(std::in_place, mesh, topo, around, radius);
 }
 
@@ -456,10 +463,12 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
                                        const FaceMuscles& muscles, const std::vector<Preset>& together,
                                        const JawRig* jaw, const EyelidRig* lids) {
   std::vector<MuscleField> fields;
-  const std::optional<NormalsAtScale> normals = normals_for_sliding(mesh, skin, topo, muscles.linear);
+  const VertexRuns runs = vertex_runs(mesh.vertices);
+  const std::optional<NormalsAtScale> normals = normals_for_sliding(mesh, skin, topo, muscles.linear, runs);
   SkinNormal normal;
   if (normals) normal = [&n = *normals](int v) { return n(v); };
-  for (const LinearMuscle& m : muscles.linear) fields.push_back(linear_field(m, mesh.vertices, &skin, normal));
+  for (const LinearMuscle& m : muscles.linear)
+    fields.push_back(linear_field(m, mesh.vertices, &skin, normal, &runs));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
   // Each alone first; the quick test passes most as they are.
   FoldTest test(mesh, topo, fields, jaw, lids);

@@ -59,20 +59,22 @@ NormalsAtScale::NormalsAtScale(const Mesh& mesh, const Topology& topo, const std
       sums_[static_cast<size_t>(node(i + di, j + dj, k + dk))] += w * normal;
     }
   }
-  // (1, 2, 1) / 4 along each axis; the pad keeps the sums off the edges
+  // (1, 2, 1) / 4 along each axis, line by line (a line's ends miss a
+  // neighbour; the pad keeps the sums away from them)
   std::vector<Vec3> blurred(sums_.size());
   for (int a = 0; a < 3; ++a) {
-    const int stride[3] = {1, dims_[0], dims_[0] * dims_[1]};
-    for (int k = 0; k < dims_[2]; ++k)
-      for (int j = 0; j < dims_[1]; ++j)
-        for (int i = 0; i < dims_[0]; ++i) {
-          const int at[3] = {i, j, k};
-          const size_t n = static_cast<size_t>(node(i, j, k));
+    const size_t stride = a == 0 ? 1 : a == 1 ? size_t(dims_[0]) : size_t(dims_[0]) * dims_[1];
+    const size_t line = size_t(dims_[a]) * stride;
+    for (size_t outer = 0; outer < sums_.size(); outer += line)
+      for (size_t first = outer; first < outer + stride; ++first) {
+        const size_t last = first + line - stride;
+        for (size_t n = first; n <= last; n += stride) {
           Vec3 b = 2 * sums_[n];
-          if (at[a] > 0) b += sums_[n - stride[a]];
-          if (at[a] + 1 < dims_[a]) b += sums_[n + stride[a]];
+          if (n > first) b += sums_[n - stride];
+          if (n < last) b += sums_[n + stride];
           blurred[n] = 0.25 * b;
         }
+      }
     sums_.swap(blurred);
   }
 }

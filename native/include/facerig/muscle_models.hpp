@@ -86,9 +86,28 @@ struct MuscleField {
 // InputError for a muscle without length, with falloff_end <=
 // falloff_start, with along_skin outside [0, 1], or with along_skin above 0
 // and no skin_normal.
+// `runs` (vertex_runs(rest)), when given, lets it skip the runs of vertices
+// out of its reach; the field is the same.
+struct VertexRuns;
 using SkinNormal = std::function<Vec3(int)>;
 MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::vector<char>* allowed = nullptr,
-                         const SkinNormal& skin_normal = nullptr);
+                         const SkinNormal& skin_normal = nullptr, const VertexRuns* runs = nullptr);
+
+// The vertices in runs of kLength consecutive indices, each run's bounding
+// box. Meshes list neighbouring vertices near each other (scans, sculpts,
+// ICT's model), so most runs are compact and a muscle, which reaches a
+// small part of the head, skips most of them (33 muscles looking at every
+// vertex were a tenth of the scan's rig build).
+struct VertexRuns {
+  static constexpr Eigen::Index kLength = 64;
+  std::vector<Vec3> low, high;  // by run
+  // The squared distance from p to the run's box (0 inside; the meshes the
+  // rig takes have finite vertices: validate in mesh.hpp).
+  double distance2(size_t run, const Vec3& p) const {
+    return (low[run] - p).cwiseMax(p - high[run]).cwiseMax(0.0).squaredNorm();
+  }
+};
+VertexRuns vertex_runs(const Points& rest);
 MuscleField sphincter_field(const SphincterMuscle& m, const Points& rest, const std::vector<char>* allowed = nullptr);
 
 // rest + sum_k contractions[k] * fields[k] (contractions: one per field, any
