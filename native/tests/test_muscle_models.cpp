@@ -122,6 +122,24 @@ TEST(LinearMuscle, AlongSkinBendsThePullTowardsTheSurfaceByTheSameAmount) {
   EXPECT_TRUE(linear_field(m, rest, nullptr, none).displacement[0].isApprox(straight, 1e-12));
 }
 
+TEST(LinearMuscle, RunsOfVerticesSkipOnlyWhatLiesBeyondTheFalloff) {
+  // 1000 points on a 10 x 10 x 10 lattice around the muscle, listed row by
+  // row (runs of 64 span rows: some boxes lie beyond the fall-off, some not).
+  Points rest(1000, 3);
+  for (int i = 0; i < 1000; ++i) rest.row(i) = Vec3(i % 10 - 2.0, (i / 10) % 10 - 4.5, i / 100 - 4.5).transpose() * 1.6;
+  const VertexRuns runs = vertex_runs(rest);
+  ASSERT_EQ(runs.low.size(), 16u);  // 15 of 64 and one of 40
+  LinearMuscle m = muscle();
+  m.zone_angle = M_PI / 2.5;
+  int beyond = 0;
+  for (size_t r = 0; r < runs.low.size(); ++r) beyond += runs.distance2(r, m.origin) >= m.falloff_end * m.falloff_end;
+  ASSERT_GT(beyond, 0);
+  const MuscleField all = linear_field(m, rest), skipping = linear_field(m, rest, nullptr, nullptr, &runs);
+  ASSERT_GT(all.vertices.size(), 10u);
+  EXPECT_EQ(skipping.vertices, all.vertices);
+  EXPECT_EQ(skipping.displacement, all.displacement);
+}
+
 TEST(LinearMuscle, RefusesMusclesWithoutAShape) {
   LinearMuscle m = muscle();
   m.insertion = m.origin;
