@@ -13,6 +13,12 @@ namespace {
 // still folds a triangle lying steeply across it (inside the upper lip:
 // ICT 7009's levator labii superioris, when its cone was 20 degrees).
 constexpr double kDamping = 0.8;
+// A triangle whose height over its longest side is under this share of that
+// side is a sliver (twice the area under kSliver * longest^2): an
+// equilateral one stands at 0.87; 0.2 % of the scan's triangles, 0.02 % of
+// ICT's and 1.1 % of the sample head's are slivers, and the cheek sliver of
+// ICT 7008 decimated to a seventh stands at 0.027.
+constexpr double kSliver = 0.05;
 // With fields held the others give way alone, and a field held may already
 // turn a triangle nearly edge-on, so that the others must reach almost
 // nothing there. Damped by kDamping each round, a corner only fell to two
@@ -143,12 +149,48 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<dou
                                  : d);
       }
     };
-    for (int t : folds)
+    // A sliver's apex follows the point of its long side beneath it: the
+    // sliver turns over as soon as the apex crosses that side, however
+    // little the skin moves, and evening out its corners flattened the
+    // whole field around it (ICT 7008 decimated to a seventh: a cheek
+    // sliver 28 % IOD long and 0.8 % high took the zygomatic major's pull
+    // at the mouth corner down to a fifth, and the smile with it).
+    auto follow = [&](int t) {
+      if (round >= rounds) return false;
+      int r[3];
+      Vec3 p[3];
+      for (int k = 0; k < 3; ++k) {
+        r[k] = topo.representative[mesh.triangles(t, k)];
+        p[k] = mesh.vertices.row(r[k]).transpose();
+      }
+      int apex = 0;  // the corner opposite the longest side
+      double longest = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double l = (p[(k + 1) % 3] - p[(k + 2) % 3]).squaredNorm();
+        if (l > longest) longest = l, apex = k;
+      }
+      const int b = (apex + 1) % 3, c = (apex + 2) % 3;
+      if (!((p[b] - p[apex]).cross(p[c] - p[apex]).norm() < kSliver * longest)) return false;
+      const int sa = slot[r[apex]];
+      if (sa < 0 || eased[static_cast<size_t>(sa)]) return sa >= 0;
+      eased[static_cast<size_t>(sa)] = 1;
+      const double along = std::clamp((p[apex] - p[b]).dot(p[c] - p[b]) / longest, 0.0, 1.0);
+      next_slot.push_back(sa);
+      for (size_t m = 0; m < k_fields; ++m) {
+        auto at = [&](int q) { return slot[r[q]] >= 0 ? own[m][static_cast<size_t>(slot[r[q]])] : Vec3::Zero(); };
+        next_value.push_back(m >= held && reaches[m][static_cast<size_t>(sa)] ? Vec3((1 - along) * at(b) + along * at(c))
+                                                                             : own[m][static_cast<size_t>(sa)]);
+      }
+      return true;
+    };
+    for (int t : folds) {
+      if (follow(t)) continue;
       for (int k = 0; k < 3; ++k) {
         const int r = topo.representative[mesh.triangles(t, k)];
         ease(r);
         if (damp.inside < 1) topo.for_each_neighbour(r, ease);
       }
+    }
     for (size_t i = 0; i < next_slot.size(); ++i) {
       const size_t s = static_cast<size_t>(next_slot[i]);
       total[s] = Vec3::Zero();

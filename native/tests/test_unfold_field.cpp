@@ -110,6 +110,24 @@ TEST(UnfoldField, DampsASliverAtTheFieldsEdgeToNothing) {
   EXPECT_EQ(folds(grid, f), 0);
 }
 
+TEST(UnfoldField, ASliversApexFollowsItsLongSideAndTheRestKeepsItsPull) {
+  // A sliver b c a (a 2 % of b-c above it) on a triangle b d c: b and c rise
+  // by 1, a by 0.2, and a crosses b-c. Evening the corners out would lower
+  // b and c (a mouth corner's pull, on a decimated head); a follows instead.
+  const Mesh m = make_mesh({{0, 0, 0}, {10, 0, 0}, {5, 0.2, 0}, {5, -3, 0}}, {{0, 1, 2}, {0, 3, 1}});
+  const Topology topo = build_topology(m, 1e-9);
+  MuscleField f;
+  f.name = "test";
+  f.vertices = {0, 1, 2};
+  f.displacement = {Vec3(0, 1, 0), Vec3(0, 1, 0), Vec3(0, 0.2, 0)};
+  ASSERT_EQ(folds(m, f), 1);
+  EXPECT_EQ(unfold_field(f, m, topo, 30), 0);
+  EXPECT_EQ(folds(m, f), 0);
+  EXPECT_EQ(f.displacement[0], Vec3(0, 1, 0));
+  EXPECT_EQ(f.displacement[1], Vec3(0, 1, 0));
+  EXPECT_TRUE(f.displacement[2].isApprox(Vec3(0, 1, 0), 1e-12));
+}
+
 TEST(UnfoldField, CopiesOfAVertexMoveAlike) {
   // A square fan round a centre vertex that a UV seam splits into two copies.
   const Mesh fan = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {0, 0, 0}},

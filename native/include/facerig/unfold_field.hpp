@@ -15,7 +15,11 @@ namespace facerig {
 // by round until no triangle it reaches turns over, for up to `rounds`
 // rounds; then, where folds are left, up to `rounds` more that also damp
 // the corners and the ring round them, and up to `rounds` more that damp
-// them harder round by round.
+// them harder round by round. In the first `rounds` rounds a sliver (a
+// triangle under 5 % as high as its longest side is long) that turns over
+// is mended by its apex alone instead: the apex's displacement becomes that
+// of the point of the long side beneath it, where the side's two ends'
+// displacements are interpolated (a field not held; the ends keep theirs).
 //
 // Why: a narrow cone (levator labii alaeque nasi's 18 degrees) spans one or
 // two triangles of a coarse mesh, so a vertex near its axis moves several
