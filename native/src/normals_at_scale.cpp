@@ -39,7 +39,9 @@ NormalsAtScale::NormalsAtScale(const Mesh& mesh, const Topology& topo, const std
   if (faces.empty()) return;
   step_ = radius / kNodesPerRadius;
   const Vec3 size = hi - lo;
-  const double most = kMostNodesPerFace * double(faces.size());
+  // (at least the smallest lattice there is, two nodes and the pads an
+  // axis: fuzz_rig's single triangle widened the step for ever)
+  const double most = std::max(kMostNodesPerFace * double(faces.size()), std::pow(2.0 + 2 * kPad, 3));
   auto nodes = [&] {
     double n = 1;
     for (int a = 0; a < 3; ++a) n *= std::floor(size[a] / step_) + 1 + 2 * kPad;

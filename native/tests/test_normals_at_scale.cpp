@@ -61,6 +61,20 @@ TEST(NormalsAtScale, AverageOnlyOverTheGivenVertices) {
   EXPECT_LT(worst_tilt_degrees(n, upper, Vec3::UnitZ()), 1e-6);
 }
 
+TEST(NormalsAtScale, OfASingleTriangleWhateverTheRadius) {
+  // (fuzz_rig: one triangle and a tiny radius kept widening the lattice's
+  // step, never reaching fewer nodes than the smallest lattice has)
+  const Mesh one = make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
+  const Topology topo = build_topology(one, 1e-9);
+  const std::vector<char> all(3, 1);
+  for (double radius : {1.0, 1e9}) {
+    const NormalsAtScale n(one, topo, all, radius);
+    EXPECT_TRUE(n(0).isApprox(Vec3::UnitZ(), 1e-12)) << radius;
+  }
+  // a corner far beyond the radius from the triangle's centre has none
+  EXPECT_EQ(NormalsAtScale(one, topo, all, 1e-9)(0), Vec3::Zero());
+}
+
 TEST(NormalsAtScale, RefuseAMaskOfTheWrongSizeAndNoRadius) {
   const Mesh plane = flat_grid(3, 1.0);
   const Topology topo = build_topology(plane, default_weld_tolerance(plane));
