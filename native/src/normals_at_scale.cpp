@@ -36,9 +36,11 @@ NormalsAtScale::NormalsAtScale(const Mesh& mesh, const Topology& topo, const std
     lo = lo.cwiseMin(centre);
     hi = hi.cwiseMax(centre);
   }
-  if (faces.empty()) return;
   step_ = radius / kNodesPerRadius;
   const Vec3 size = hi - lo;
+  // (no normals for a mesh so vast that its extent overflows: the pulls
+  // then stay straight)
+  if (faces.empty() || !size.allFinite() || !std::isfinite(step_)) return;
   // (at least the smallest lattice there is, two nodes and the pads an
   // axis: fuzz_rig's single triangle widened the step for ever)
   const double most = std::max(kMostNodesPerFace * double(faces.size()), std::pow(2.0 + 2 * kPad, 3));
@@ -47,7 +49,8 @@ NormalsAtScale::NormalsAtScale(const Mesh& mesh, const Topology& topo, const std
     for (int a = 0; a < 3; ++a) n *= std::floor(size[a] / step_) + 1 + 2 * kPad;
     return n;
   };
-  while (nodes() > most) step_ *= 1.25;
+  while (nodes() > most && std::isfinite(step_)) step_ *= 1.25;
+  if (!std::isfinite(step_)) return;
   low_ = lo - Vec3::Constant(kPad * step_);
   for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::floor(size[a] / step_)) + 1 + 2 * kPad;
   sums_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], Vec3::Zero());

@@ -73,6 +73,13 @@ TEST(NormalsAtScale, OfASingleTriangleWhateverTheRadius) {
   }
   // a corner far beyond the radius from the triangle's centre has none
   EXPECT_EQ(NormalsAtScale(one, topo, all, 1e-9)(0), Vec3::Zero());
+  // nor has a mesh whose extent overflows
+  const Mesh vast = make_mesh({{-1e308, 0, 0}, {-0.9e308, 0, 0}, {-1e308, 1e307, 0},  //
+                               {1e308, 0, 0}, {0.9e308, 0, 0}, {1e308, 1e307, 0}},
+                              {{0, 1, 2}, {3, 5, 4}});
+  const Topology vast_topo = build_topology(vast, 0.0);
+  const NormalsAtScale none(vast, vast_topo, std::vector<char>(6, 1), 1.0);
+  for (int v = 0; v < 6; ++v) EXPECT_EQ(none(v), Vec3::Zero()) << v;
 }
 
 TEST(NormalsAtScale, RefuseAMaskOfTheWrongSizeAndNoRadius) {
