@@ -52,34 +52,31 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
   MuscleField f;
   f.name = m.name;
   const double end2 = m.falloff_end * m.falloff_end, cos2_zone = cos_zone * cos_zone;
-  for (Eigen::Index v = 0; v < rest.rows(); ++v) {
-    if (runs && v % VertexRuns::kLength == 0 && runs->distance2(static_cast<size_t>(v / VertexRuns::kLength), m.origin) >= end2) {
-      v += VertexRuns::kLength - 1;  // (the whole run lies beyond the fall-off)
-      continue;
-    }
-    if (allowed && !(*allowed)[v]) continue;
+  // (a run whose box lies beyond the fall-off is skipped whole)
+  for_each_unskipped(rest, runs, m.origin, end2, [&](Eigen::Index v) {
+    if (allowed && !(*allowed)[v]) return;
     const Vec3 to = rest.row(v).transpose() - m.origin;
     // Most of the head lies beyond the fall-off or outside the cone: that
     // is told by squared lengths, with no root (the scan's rig: 4 % of its
     // build). On either border the field is zero, so how a tie falls
     // changes nothing.
     const double d2 = to.squaredNorm(), along = dir.dot(to);
-    if (!(d2 > 0) || d2 >= end2) continue;
-    if (cos_zone >= 0 && (along <= 0 || along * along <= cos2_zone * d2)) continue;
+    if (!(d2 > 0) || d2 >= end2) return;
+    if (cos_zone >= 0 && (along <= 0 || along * along <= cos2_zone * d2)) return;
     const double d = std::sqrt(d2);
     const double c = along / d;
-    if (c <= cos_zone) continue;  // outside the cone (or behind the origin)
-    if (beyond_bound(m, rest.row(v).transpose())) continue;
+    if (c <= cos_zone) return;  // outside the cone (or behind the origin)
+    if (beyond_bound(m, rest.row(v).transpose())) return;
     const double mu = std::acos(std::min(1.0, c));
     const double angular = 0.5 * (1 + std::cos(M_PI * mu / m.zone_angle));
     const double radial = d < m.falloff_start ? std::cos((1 - d / m.falloff_start) * M_PI / 2)
                                               : 0.5 * (1 + std::cos(M_PI * (d - m.falloff_start) / (m.falloff_end - m.falloff_start)));
     const double amount = m.strength * length * angular * radial;
-    if (amount <= 0) continue;
+    if (amount <= 0) return;
     f.vertices.push_back(static_cast<int>(v));
     f.displacement.push_back(bends ? amount * along_skin(-to / d, skin_normal(static_cast<int>(v)), m.along_skin)
                                    : Vec3(-amount * to / d));
-  }
+  });
   return f;
 }
 

@@ -54,13 +54,9 @@ std::optional<NormalsAtScale> normals_for_sliding(const Mesh& mesh, const std::v
   std::vector<char> around(skin.size(), 0);
   for (const LinearMuscle* m : sliding) {
     const double reach = (m->falloff_end + radius) * (m->falloff_end + radius);
-    for (size_t run = 0; run < runs.low.size(); ++run) {
-      if (runs.distance2(run, m->origin) >= reach) continue;
-      const Eigen::Index first = static_cast<Eigen::Index>(run) * VertexRuns::kLength;
-      const Eigen::Index end = std::min(mesh.vertices.rows(), first + VertexRuns::kLength);
-      for (Eigen::Index v = first; v < end; ++v)
-        around[v] |= skin[v] && (mesh.vertices.row(v).transpose() - m->origin).squaredNorm() < reach;
-    }
+    for_each_unskipped(mesh.vertices, &runs, m->origin, reach, [&](Eigen::Index v) {
+      around[v] |= skin[v] && (mesh.vertices.row(v).transpose() - m->origin).squaredNorm() < reach;
+    });
   }
   return std::optional<NormalsAtScale>(std::in_place, mesh, topo, around, radius);
 }

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <utility>
 
-
 namespace facerig {
 
 namespace {
@@ -14,6 +13,18 @@ constexpr double kMostNodesPerFace = 64;
 // Nodes beyond the vertices' bounds on each side: the spread reaches one,
 // the blur one more.
 constexpr int kPad = 2;
+
+// f(i, j, k, weight) for the 8 lattice nodes round the lattice point u (in
+// steps from node (0, 0, 0)), with their trilinear weights.
+template <class F>
+void for_each_corner(const Vec3& u, F&& f) {
+  const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
+  const Vec3 t = u - Vec3(i, j, k);
+  for (int c = 0; c < 8; ++c) {
+    const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+    f(i + di, j + dj, k + dk, (di ? t.x() : 1 - t.x()) * (dj ? t.y() : 1 - t.y()) * (dk ? t.z() : 1 - t.z()));
+  }
+}
 
 }  // namespace
 
@@ -54,16 +65,10 @@ NormalsAtScale::NormalsAtScale(const Mesh& mesh, const Topology& topo, const std
   low_ = lo - Vec3::Constant(kPad * step_);
   for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::floor(size[a] / step_)) + 1 + 2 * kPad;
   sums_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], Vec3::Zero());
-  for (const auto& [centre, normal] : faces) {
-    const Vec3 u = (centre - low_) / step_;
-    const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
-    const Vec3 f = u - Vec3(i, j, k);
-    for (int c = 0; c < 8; ++c) {
-      const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
-      const double w = (di ? f.x() : 1 - f.x()) * (dj ? f.y() : 1 - f.y()) * (dk ? f.z() : 1 - f.z());
-      sums_[static_cast<size_t>(node(i + di, j + dj, k + dk))] += w * normal;
-    }
-  }
+  for (const auto& face : faces)
+    for_each_corner((face.first - low_) / step_, [&](int i, int j, int k, double w) {
+      sums_[static_cast<size_t>(node(i, j, k))] += w * face.second;
+    });
   // (1, 2, 1) / 4 along each axis, line by line (a line's ends miss a
   // neighbour; the pad keeps the sums away from them)
   std::vector<Vec3> blurred(sums_.size());
@@ -100,16 +105,10 @@ Vec3 NormalsAtScale::at(const Vec3& p) const {
   if (sums_.empty()) return Vec3::Zero();
   const Vec3 u = (p - low_) / step_;
   if (!(u.minCoeff() >= 0)) return Vec3::Zero();  // (NaN too)
-  const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
-  const Vec3 f = u - Vec3(i, j, k);
   Vec3 sum = Vec3::Zero();
-  for (int c = 0; c < 8; ++c) {
-    const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
-    const long n = node(i + di, j + dj, k + dk);
-    if (n < 0) continue;
-    const double w = (di ? f.x() : 1 - f.x()) * (dj ? f.y() : 1 - f.y()) * (dk ? f.z() : 1 - f.z());
-    sum += w * sums_[static_cast<size_t>(n)];
-  }
+  for_each_corner(u, [&](int i, int j, int k, double w) {
+    if (const long n = node(i, j, k); n >= 0) sum += w * sums_[static_cast<size_t>(n)];
+  });
   return sum.squaredNorm() > 0 ? Vec3(sum.normalized()) : Vec3::Zero();
 }
 

@@ -7,6 +7,7 @@
 // the rest pose. So a muscle is stored as its sparse field d (the vertices it
 // reaches and how far each moves at full contraction), which is exactly a
 // shape key, and any mix of contractions is a sparse sum.
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
@@ -108,6 +109,17 @@ struct VertexRuns {
   }
 };
 VertexRuns vertex_runs(const Points& rest);
+// f(v) for each vertex v of rest in index order, but for the runs (runs:
+// vertex_runs(rest); null for none) whose box lies at least sqrt(reach2)
+// from p, skipped whole.
+template <class F>
+void for_each_unskipped(const Points& rest, const VertexRuns* runs, const Vec3& p, double reach2, F&& f) {
+  for (Eigen::Index first = 0; first < rest.rows(); first += VertexRuns::kLength) {
+    if (runs && runs->distance2(static_cast<size_t>(first / VertexRuns::kLength), p) >= reach2) continue;
+    const Eigen::Index end = std::min(rest.rows(), first + VertexRuns::kLength);
+    for (Eigen::Index v = first; v < end; ++v) f(v);
+  }
+}
 MuscleField sphincter_field(const SphincterMuscle& m, const Points& rest, const std::vector<char>* allowed = nullptr);
 
 // rest + sum_k contractions[k] * fields[k] (contractions: one per field, any
