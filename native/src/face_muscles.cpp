@@ -281,6 +281,24 @@ FaceMuscles place_face_muscles(const Landmarks& landmarks, const HeadFrame& f) {
   const double half = 0.5 * (face.mouth(1) - face.mouth(-1)).norm();
   out.sphincters.push_back(sphincter(face, "orbicularis_oris", c, face.mouth(1) - c, face.lip_upper() - c, 1.3 * half,
                                      1.3 * (face.lip_upper() - c).norm(), 0.08 * face.w(), 0.3));
+  // Its outer part (pars peripheralis) purses the lips forwards: a pucker,
+  // a funnel, the rounded vowels. In the plane alone (Waters) the lips only
+  // narrow, and slide back towards the centre, which lies behind them: our
+  // mouthPucker then had a cosine of 0.04 with ICT's artist's, whose lips
+  // move mostly forwards (about 10 % IOD within the mouth corners). Its
+  // plane is the face's (not tilted to the upper lip as the inner part's:
+  // pulled in that plane, the nose's base slid down into the upper lip and
+  // folded on noisy heads); it reaches 1.6 times as far (to the nose's base
+  // and the chin) and twice as deep. Its pull and push were fitted by least
+  // squares to the artist's mouthPucker on ICT 7000, 7003, 7006 and 7009:
+  // cosine 0.88 (mouthFunnel 0.80).
+  constexpr double kPeripheral = 1.6;
+  SphincterMuscle peripheral =
+      sphincter(face, "orbicularis_oris_peripheral", c, face.mouth(1) - c, Vec3(0, face.w(), 0), kPeripheral * 1.3 * half,
+                kPeripheral * 1.3 * std::abs(face.lip_upper().y() - c.y()), 2 * 0.08 * face.w(), 0.33);
+  peripheral.forward = f.front.normalized();
+  peripheral.protrusion = 0.24 * peripheral.lx;
+  out.sphincters.push_back(peripheral);
   // Orbicularis oculi: around each eye, out to the brow and the cheek.
   for (int s : {+1, -1}) {
     const Vec3 e = face.eye_centre(s);

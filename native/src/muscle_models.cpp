@@ -83,18 +83,26 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
 MuscleField sphincter_field(const SphincterMuscle& m, const Points& rest, const std::vector<char>* allowed) {
   if (!(m.lx > 0 && m.ly > 0 && m.depth > 0))
     throw InputError("sphincter '" + m.name + "' needs positive semi-axes and depth");
+  if (!(m.protrusion >= 0 && std::isfinite(m.protrusion)))
+    throw InputError("sphincter '" + m.name + "': protrusion must be finite and not negative");
+  if (m.protrusion > 0 && !(std::abs(m.forward.norm() - 1) < 1e-6))
+    throw InputError("sphincter '" + m.name + "': a protrusion needs a unit forward direction");
   const Vec3 normal = m.axis_x.cross(m.axis_y).normalized();
   MuscleField f;
   f.name = m.name;
   for (Eigen::Index v = 0; v < rest.rows(); ++v) {
     if (allowed && !(*allowed)[v]) continue;
     const Vec3 to = rest.row(v).transpose() - m.centre;
-    if (std::abs(to.dot(normal)) > m.depth) continue;
+    const double h = to.dot(normal);
+    if (std::abs(h) > m.depth) continue;
     const double x = to.dot(m.axis_x), y = to.dot(m.axis_y);
-    const double r = std::sqrt(x * x / (m.lx * m.lx) + y * y / (m.ly * m.ly));
+    const double r2 = x * x / (m.lx * m.lx) + y * y / (m.ly * m.ly), r = std::sqrt(r2);
     if (r >= 1) continue;
+    const double in_depth = 1 - (h / m.depth) * (h / m.depth);
+    Vec3 d = -m.strength * (1 - r) * (x * m.axis_x + y * m.axis_y);
+    if (m.protrusion > 0) d += m.protrusion * (1 - r2) * (1 - r2) * m.forward;
     f.vertices.push_back(static_cast<int>(v));
-    f.displacement.push_back(-m.strength * (1 - r) * (x * m.axis_x + y * m.axis_y));
+    f.displacement.push_back(in_depth * in_depth * d);
   }
   return f;
 }

@@ -35,8 +35,10 @@ Json linear_json(const LinearMuscle& m) {
 }
 
 Json sphincter_json(const SphincterMuscle& m) {
-  return {{"name", m.name},  {"type", "sphincter"}, {"centre", vec(m.centre)}, {"axis_x", vec(m.axis_x)},
-          {"axis_y", vec(m.axis_y)}, {"lx", m.lx}, {"ly", m.ly}, {"depth", m.depth}, {"strength", m.strength}};
+  Json j = {{"name", m.name},  {"type", "sphincter"}, {"centre", vec(m.centre)}, {"axis_x", vec(m.axis_x)},
+            {"axis_y", vec(m.axis_y)}, {"lx", m.lx}, {"ly", m.ly}, {"depth", m.depth}, {"strength", m.strength}};
+  if (m.protrusion > 0) j["protrusion"] = {{"length", m.protrusion}, {"forward", vec(m.forward)}};
+  return j;
 }
 
 Json eyelid_json(const Eyelid& e) {
@@ -190,6 +192,11 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
         s.ly = m.at("ly").get<double>();
         s.depth = m.at("depth").get<double>();
         s.strength = m.at("strength").get<double>();
+        // (a rig written before sphincters could purse the lips has none that does)
+        if (m.contains("protrusion")) {
+          s.protrusion = m.at("protrusion").at("length").get<double>();
+          s.forward = vec(m.at("protrusion").at("forward"));
+        }
         rig.muscles.muscles.sphincters.push_back(s);
       } else {
         throw InputError("rig file: muscle type '" + type + "' is neither linear nor sphincter");

@@ -42,17 +42,18 @@ HeadFrame frame(double scale = 1.0) {
   return f;
 }
 
-TEST(FaceMuscles, ThirtyThreeLinearAndThreeSphinctersNamedBySide) {
+TEST(FaceMuscles, ThirtyThreeLinearAndFourSphinctersNamedBySide) {
   const FaceMuscles m = place_face_muscles(face_landmarks(), frame());
   EXPECT_EQ(m.linear.size(), 33u);
-  EXPECT_EQ(m.sphincters.size(), 3u);
+  EXPECT_EQ(m.sphincters.size(), 4u);
   EXPECT_TRUE(m.estimated.empty());
   std::set<std::string> names;
   for (const auto& x : m.linear) names.insert(x.name);
   for (const auto& x : m.sphincters) names.insert(x.name);
-  EXPECT_EQ(names.size(), 36u);  // no two alike
+  EXPECT_EQ(names.size(), 37u);  // no two alike
   for (const char* n : {"zygomatic_major_L", "zygomatic_major_R", "frontalis_inner_L", "corrugator_R", "mentalis_L",
-                        "procerus", "orbicularis_oris", "orbicularis_oculi_L", "orbicularis_oculi_R"})
+                        "procerus", "orbicularis_oris", "orbicularis_oris_peripheral", "orbicularis_oculi_L",
+                        "orbicularis_oculi_R"})
     EXPECT_TRUE(names.count(n)) << n;
 }
 
@@ -111,6 +112,35 @@ TEST(FaceMuscles, OrbicularisOrisSpansTheMouth) {
   EXPECT_NEAR(o.ly, 1.3 * (l[Landmark::lip_upper_center].position - c).norm(), 1e-9);
   EXPECT_NEAR(std::abs(o.axis_x.x()), 1.0, 1e-12);
   EXPECT_NEAR(o.axis_x.dot(o.axis_y), 0.0, 1e-12);
+}
+
+TEST(FaceMuscles, TheOuterOrbicularisOrisPursesTheLipsForwards) {
+  const Landmarks l = face_landmarks();
+  const HeadFrame f = frame();
+  const FaceMuscles m = place_face_muscles(l, f);
+  const SphincterMuscle& inner = m.sphincters.front();
+  const auto outer = std::find_if(m.sphincters.begin(), m.sphincters.end(),
+                                  [](const SphincterMuscle& s) { return s.name == "orbicularis_oris_peripheral"; });
+  ASSERT_NE(outer, m.sphincters.end());
+  // Around the same centre, in the face's plane (not tilted towards the
+  // upper lip as the inner part), reaching further: past the mouth corners
+  // and the upper lip, and deeper.
+  EXPECT_TRUE(outer->centre.isApprox(inner.centre));
+  EXPECT_NEAR(outer->axis_y.dot(f.up), 1.0, 1e-9);
+  EXPECT_GT(outer->lx, inner.lx);
+  EXPECT_GT(outer->ly, 1.3 * std::abs((l[Landmark::lip_upper_center].position - inner.centre).dot(f.up)));
+  EXPECT_GT(outer->depth, inner.depth);
+  // The lips' centre moves forwards, along the face's front, by a share of
+  // the mouth's size; the inner part does not push at all.
+  EXPECT_TRUE(outer->forward.isApprox(f.front.normalized()));
+  EXPECT_GT(outer->protrusion, 0.1 * inner.lx);
+  EXPECT_LT(outer->protrusion, inner.lx);
+  EXPECT_EQ(inner.protrusion, 0);
+  Points at(1, 3);
+  at.row(0) = l[Landmark::lip_upper_center].position.transpose();
+  const MuscleField field = sphincter_field(*outer, at);
+  ASSERT_EQ(field.vertices.size(), 1u);
+  EXPECT_GT(field.displacement[0].dot(f.front), 0.5 * field.displacement[0].norm());
 }
 
 TEST(FaceMuscles, TheLipsOwnMusclesStopAtTheSlit) {

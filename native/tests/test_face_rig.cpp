@@ -42,7 +42,7 @@ Ball ball(double lean = 0.0) {
 TEST(FaceRig, EvaluateIsSparseAdditiveAndDeterministic) {
   const Ball b = ball();
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
-  EXPECT_EQ(rig.muscle_names().size(), 36u);
+  EXPECT_EQ(rig.muscle_names().size(), 37u);
   EXPECT_EQ(rig.muscle_index("no_such_muscle"), -1);
   // Neutral is the rest pose, exactly.
   EXPECT_EQ(evaluate(rig, b.mesh.vertices, {}), b.mesh.vertices);
@@ -74,7 +74,7 @@ TEST(FaceRig, OnACoarseMeshMusclesShorterThanItsTrianglesKeepTheirLength) {
   // the muscle had no length and the whole rig failed to build.
   const Mesh coarse = icosphere(8.0, 1);
   const FaceRig rig = build_face_rig(coarse, ball_face_landmarks(), ball_face_frame());
-  EXPECT_EQ(rig.muscle_names().size(), 36u);
+  EXPECT_EQ(rig.muscle_names().size(), 37u);
   for (const LinearMuscle& m : rig.muscles.muscles.linear)
     EXPECT_GT((m.insertion - m.origin).norm(), 0.01 * ball_face_frame().width) << m.name;
 }
@@ -231,6 +231,15 @@ TEST(RigJson, RoundTripPosesTheSame) {
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
   add_control(p, rig, "frontalis_inner", 0.8);  // (a muscle that pulls along the skin)
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
+  Pose pucker;  // (a sphincter that pushes the lips forwards)
+  add_control(pucker, rig, "orbicularis_oris_peripheral", 1);
+  const Points pursed = evaluate(rig, b.mesh.vertices, pucker);
+  EXPECT_TRUE(evaluate(back, b.mesh.vertices, pucker).isApprox(pursed, 1e-9));
+  // A rig written before sphincters pushed reads as one whose pull stays in its plane.
+  auto flat = nlohmann::json::parse(rig_to_json(rig));
+  for (auto& m : flat["muscles"]) m.erase("protrusion");
+  const Points in_plane = evaluate(rig_from_json(flat.dump(), b.mesh), b.mesh.vertices, pucker);
+  EXPECT_GT(((pursed - b.mesh.vertices) * b.f.front).maxCoeff(), ((in_plane - b.mesh.vertices) * b.f.front).maxCoeff());
   Pose wide;  // (a blink below 0 widens by the lids' own turns)
   add_control(wide, rig, "blink", -0.25);
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, wide).isApprox(evaluate(rig, b.mesh.vertices, wide), 1e-9));

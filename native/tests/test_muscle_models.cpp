@@ -160,7 +160,7 @@ TEST(LinearMuscle, RefusesMusclesWithoutAShape) {
   EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
 }
 
-TEST(SphincterMuscle, DrawsTheEllipseTowardsItsCentre) {
+TEST(SphincterMuscle, DrawsTheEllipseTowardsItsCentreFadingWithDepth) {
   SphincterMuscle s;
   s.name = "oris";
   s.centre = Vec3(1, 1, 0);
@@ -174,8 +174,53 @@ TEST(SphincterMuscle, DrawsTheEllipseTowardsItsCentre) {
   EXPECT_TRUE(f.displacement[0].isZero());              // the centre stays
   // (1, 0) from the centre: r = 0.5, moves 0.3 * 0.5 * 1 towards it.
   EXPECT_TRUE(f.displacement[1].isApprox(Vec3(-0.15, 0, 0), 1e-12));
-  // (0, 0.5): r = 0.5, in-plane only (the 0.2 off the plane is not pulled).
-  EXPECT_TRUE(f.displacement[2].isApprox(Vec3(0, -0.075, 0), 1e-12));
+  // (0, 0.5): r = 0.5, in-plane only (the 0.2 off the plane is not pulled),
+  // and faded by (1 - (0.2 / 0.5)^2)^2 for being that far off it.
+  EXPECT_TRUE(f.displacement[2].isApprox(Vec3(0, -0.075 * 0.84 * 0.84, 0), 1e-12));
+}
+
+TEST(SphincterMuscle, AProtrusionPushesTheCentreForwardsFadingFlatToTheRimAndTheDepth) {
+  SphincterMuscle s;
+  s.name = "pursed";
+  s.lx = 2;
+  s.ly = 1;
+  s.depth = 0.5;
+  s.strength = 0.3;
+  s.protrusion = 0.4;
+  s.forward = Vec3(0, 0.6, 0.8);  // the push need not be the plane's normal
+  // centre; r^2 = 0.25 in the plane; h = 0.25 (half the depth) off it; just
+  // inside the rim, and just inside the depth.
+  const Points rest = points({{0, 0, 0}, {1, 0, 0}, {0, 0, 0.25}, {1.999, 0, 0}, {0, 0, 0.499}});
+  const MuscleField f = sphincter_field(s, rest);
+  ASSERT_EQ(f.vertices.size(), 5u);
+  EXPECT_TRUE(f.displacement[0].isApprox(0.4 * s.forward, 1e-12));
+  // the pull in the plane as without a protrusion, plus (1 - r^2)^2 of the push
+  EXPECT_TRUE(f.displacement[1].isApprox(Vec3(-0.15, 0, 0) + 0.4 * 0.75 * 0.75 * s.forward, 1e-12));
+  EXPECT_TRUE(f.displacement[2].isApprox(0.4 * 0.75 * 0.75 * s.forward, 1e-12));
+  // (1 - r^2)^2 falls to zero with zero slope: about 1e-6 of the push there
+  EXPECT_LT((f.displacement[3] - Vec3(-0.3 * (1 - 0.9995) * 1.999, 0, 0)).norm(), 1e-5 * s.protrusion);
+  EXPECT_LT(f.displacement[4].norm(), 1e-4 * s.protrusion);
+  s.protrusion = 0;
+  const MuscleField flat = sphincter_field(s, rest);
+  EXPECT_TRUE(flat.displacement[0].isZero());
+  EXPECT_TRUE(flat.displacement[2].isZero());  // off the plane, not pulled
+}
+
+TEST(SphincterMuscle, RefusesAProtrusionWithoutADirectionOrBelowZero) {
+  SphincterMuscle s;
+  s.name = "pursed";
+  const Points rest = points({{0, 0, 0}});
+  s.protrusion = 0.1;  // forward left at zero
+  EXPECT_THROW(sphincter_field(s, rest), InputError);
+  s.forward = Vec3(0, 0, 2);  // not unit
+  EXPECT_THROW(sphincter_field(s, rest), InputError);
+  s.forward = Vec3::UnitZ();
+  s.protrusion = -0.1;
+  EXPECT_THROW(sphincter_field(s, rest), InputError);
+  s.protrusion = std::nan("");
+  EXPECT_THROW(sphincter_field(s, rest), InputError);
+  s.protrusion = 0.1;
+  EXPECT_NO_THROW(sphincter_field(s, rest));
 }
 
 TEST(MuscleFields, ContractionsAddLinearlyAndInOrder) {

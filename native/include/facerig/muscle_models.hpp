@@ -60,16 +60,27 @@ struct LinearMuscle {
 // C, semi-axes lx along `axis_x` and ly along `axis_y` (both unit, in the
 // muscle's plane) and within `depth` of that plane is drawn towards the
 // centre in the plane:
-//   x, y = offsets along the axes, r = sqrt(x^2/lx^2 + y^2/ly^2) < 1
-//   d(p) = strength * (1 - r) * -(x axis_x + y axis_y)
-// At full contraction a vertex moves `strength` of the way to the centre,
-// less towards the rim; r = 1 does not move.
+//   x, y = offsets along the axes, h = offset along the plane's normal,
+//   r = sqrt(x^2/lx^2 + y^2/ly^2) < 1, |h| < depth
+//   d(p) = strength * (1 - r) * -(x axis_x + y axis_y) * (1 - (h/depth)^2)^2
+// At full contraction a vertex in the plane moves `strength` of the way to
+// the centre, less towards the rim; r = 1 does not move. The depth fades
+// the field to zero with zero slope (cut off there, the skin just inside
+// would slide while the skin just outside stays: a seam).
+// `protrusion` (a length, >= 0) pushes the skin out of the plane as well,
+// along `forward` (unit): the lips pursed forwards (a pucker), which a pull
+// in the plane cannot do (squeezed, the lips' tissue bulges forwards):
+//   d(p) += protrusion * (1 - r^2)^2 * (1 - (h/depth)^2)^2 * forward
+// the centre moving by `protrusion`, the push meeting zero at the rim with
+// zero slope too.
 struct SphincterMuscle {
   std::string name;
   Vec3 centre = Vec3::Zero(), axis_x = Vec3::UnitX(), axis_y = Vec3::UnitY();
   double lx = 1, ly = 1;
   double depth = 1;
   double strength = 0.3;
+  double protrusion = 0;
+  Vec3 forward = Vec3::Zero();
 };
 
 // The vertices a muscle reaches and each one's displacement at full
