@@ -198,8 +198,16 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   const Vec3 lower_third = lerp(low, mouth, 0.4);
   add("depressor_labii_inferioris", lower_third + face.offset(s, 0, -0.13, 0), lower_third, {30, 0.7, 1.4, 0.30});
   bound(-1);
-  // Mentalis: from the chin up into the skin below the lower lip.
-  add("mentalis", low + face.offset(s, 0.03, -0.14, -0.01), low + face.offset(s, 0.03, -0.06, 0), {35, 0.6, 1.4, 0.10});
+  // Mentalis: from the mandible's incisive fossa, behind the lower lip, down
+  // into the chin's skin: it lifts the chin's pad, and the lower lip on it,
+  // as a whole (ICT's artist's mouthShrugLower: 10-12 % IOD up over the
+  // whole chin and lower lip, 2-5 % forwards). On the skin (where the rig
+  // snaps the ends) the origin lies above the slit: Waters' pull is zero at
+  // its origin, and from the lower lip, it left that lip still. The pull is
+  // its sum with the other side's. It used to run the other way, from the
+  // chin's bottom up to under the lip, and so pulled the chin's skin down
+  // (mouthShrugLower's cosine with ICT's -0.26; now 0.57).
+  add("mentalis", low + face.offset(s, 0.03, 0.06, 0.02), low + face.offset(s, 0.03, -0.22, 0), {60, 1.0, 1.5, 0.15});
   bound(-1);
   // Frontalis: from the scalp's aponeurosis high on the forehead down to the
   // brow; inner, middle (major) and outer bellies, and a secondary one that

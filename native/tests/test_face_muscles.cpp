@@ -143,6 +143,24 @@ TEST(FaceMuscles, TheOuterOrbicularisOrisPursesTheLipsForwards) {
   EXPECT_GT(field.displacement[0].dot(f.front), 0.5 * field.displacement[0].norm());
 }
 
+TEST(FaceMuscles, TheMentalisLiftsTheChinAndTheLowerLipOnIt) {
+  // (it pulled the chin's skin down once, its ends the wrong way round)
+  const Landmarks l = face_landmarks();
+  const HeadFrame f = frame();
+  const FaceMuscles m = place_face_muscles(l, f);
+  const auto mentalis = std::find_if(m.linear.begin(), m.linear.end(),
+                                     [](const LinearMuscle& x) { return x.name == "mentalis_L"; });
+  ASSERT_NE(mentalis, m.linear.end());
+  EXPECT_GT((mentalis->origin - mentalis->insertion).dot(f.up), 0);
+  const Vec3 lip = l[Landmark::lip_lower_center].position;
+  Points at(2, 3);
+  at.row(0) = (lip - 0.03 * f.width * f.up + 0.03 * f.width * f.left).transpose();  // just below the lip
+  at.row(1) = (lip - 0.12 * f.width * f.up + 0.03 * f.width * f.left).transpose();  // the chin
+  const MuscleField field = linear_field(*mentalis, at);
+  ASSERT_EQ(field.vertices.size(), 2u);
+  for (const Vec3& d : field.displacement) EXPECT_GT(d.dot(f.up), 0.5 * d.norm());
+}
+
 TEST(FaceMuscles, TheLipsOwnMusclesStopAtTheSlit) {
   // The upper lip's muscles leave the lower lip's centre still, the lower
   // lip's the upper's; both reach past the slit by its corners, where the
