@@ -47,7 +47,7 @@ class SampleHeadRigTest(unittest.TestCase):
 
     def test_checks(self):
         head = check_head(self, self.obj)
-        self.assertEqual(len(head.rig.muscle_names), 37)
+        self.assertEqual(len(head.rig.muscle_names), 39)
         self.assertTrue(all(len(f["vertices"]) > 0 for f in head.rig.fields()))
 
     def test_blink_closes_on_the_eyeball_and_jaw_holds_the_chin(self):
@@ -73,7 +73,7 @@ class SampleHeadRigTest(unittest.TestCase):
             with open(rig_path) as f:
                 doc = json.load(f)
             self.assertEqual(doc["format"], "facerig-rig")
-            self.assertEqual(len(doc["muscles"]), 37)
+            self.assertEqual(len(doc["muscles"]), 39)
             run = subprocess.run([helpers.FACERIG_CLI, "pose", self.obj, "--rig", rig_path, "--expression", "smile",
                                   "--set", "blink_L=1", "-o", posed], capture_output=True, text=True)
             self.assertEqual(run.returncode, 0, run.stderr)

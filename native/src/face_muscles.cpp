@@ -189,6 +189,17 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   add("risorius", mouth + face.offset(s, 0.22, 0, -0.12), mouth, {15, 0.75, 1.15, 0.20});
   // Buccinator: shorter and deeper, along the cheek to the corner.
   add("buccinator", mouth + face.offset(s, 0.12, 0, -0.10), mouth, {12, 0.7, 1.1, 0.30});
+  // The modiolus: not a muscle but the knot beside the mouth's corner where
+  // the buccinator, the risorius, the zygomatics and the orbicularis oris
+  // meet. Drawn sideways by one side's cheek muscles it carries the whole
+  // orbicularis ring, both lips and both corners, with it (ARKit's
+  // mouthLeft: ICT's artist's slides the mouth 13-17 % IOD sideways from
+  // the nose's base to the chin). The risorius and buccinator alone move
+  // only their own corner: cosine 0.14 with the artist's, this 0.78. Its
+  // insertion is the mouth's centre, its cone (50 degrees) covers the lips
+  // and the skin round them, and its pull reaches past the other corner
+  // (2.2 of its length); fitted on ICT 7000-7003.
+  add("modiolus", mouth + face.offset(s, 0.20, 0.03, -0.05), face.mouth_centre(), {50, 1.2, 2.2, 0.30});
   // Depressor anguli oris: from the jaw's edge below the corner.
   add("depressor_anguli_oris", mouth + face.offset(s, 0.05, -0.17, 0), mouth, {18, 0.75, 1.15, 0.20});
   // Depressor labii inferioris: from the jaw below the lower lip's outer part.

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "facerig/face_muscles.hpp"
 
@@ -36,23 +39,30 @@ Landmarks face_landmarks(double scale = 1.0, bool ears = true) {
   return l;
 }
 
+// The muscle of that name in the list (nullptr when there is none).
+template <class Muscle>
+const Muscle* named(const std::vector<Muscle>& list, const std::string& name) {
+  const auto it = std::find_if(list.begin(), list.end(), [&](const Muscle& m) { return m.name == name; });
+  return it == list.end() ? nullptr : &*it;
+}
+
 HeadFrame frame(double scale = 1.0) {
   HeadFrame f;
   f.width = 16 * scale;
   return f;
 }
 
-TEST(FaceMuscles, ThirtyThreeLinearAndFourSphinctersNamedBySide) {
+TEST(FaceMuscles, ThirtyFiveLinearAndFourSphinctersNamedBySide) {
   const FaceMuscles m = place_face_muscles(face_landmarks(), frame());
-  EXPECT_EQ(m.linear.size(), 33u);
+  EXPECT_EQ(m.linear.size(), 35u);
   EXPECT_EQ(m.sphincters.size(), 4u);
   EXPECT_TRUE(m.estimated.empty());
   std::set<std::string> names;
   for (const auto& x : m.linear) names.insert(x.name);
   for (const auto& x : m.sphincters) names.insert(x.name);
-  EXPECT_EQ(names.size(), 37u);  // no two alike
+  EXPECT_EQ(names.size(), 39u);  // no two alike
   for (const char* n : {"zygomatic_major_L", "zygomatic_major_R", "frontalis_inner_L", "corrugator_R", "mentalis_L",
-                        "procerus", "orbicularis_oris", "orbicularis_oris_peripheral", "orbicularis_oculi_L",
+                        "procerus", "modiolus_L", "orbicularis_oris", "orbicularis_oris_peripheral", "orbicularis_oculi_L",
                         "orbicularis_oculi_R"})
     EXPECT_TRUE(names.count(n)) << n;
 }
@@ -71,7 +81,7 @@ TEST(FaceMuscles, LeftAndRightMirrorEachOther) {
     EXPECT_NEAR(x.zone_angle, r.zone_angle, 1e-12) << x.name;
     ++pairs;
   }
-  EXPECT_EQ(pairs, 16);
+  EXPECT_EQ(pairs, 17);
 }
 
 TEST(FaceMuscles, ZygomaticMajorFollowsThePaper) {
@@ -119,9 +129,8 @@ TEST(FaceMuscles, TheOuterOrbicularisOrisPursesTheLipsForwards) {
   const HeadFrame f = frame();
   const FaceMuscles m = place_face_muscles(l, f);
   const SphincterMuscle& inner = m.sphincters.front();
-  const auto outer = std::find_if(m.sphincters.begin(), m.sphincters.end(),
-                                  [](const SphincterMuscle& s) { return s.name == "orbicularis_oris_peripheral"; });
-  ASSERT_NE(outer, m.sphincters.end());
+  const SphincterMuscle* outer = named(m.sphincters, "orbicularis_oris_peripheral");
+  ASSERT_NE(outer, nullptr);
   // Around the same centre, in the face's plane (not tilted towards the
   // upper lip as the inner part), reaching further: past the mouth corners
   // and the upper lip, and deeper.
@@ -143,22 +152,41 @@ TEST(FaceMuscles, TheOuterOrbicularisOrisPursesTheLipsForwards) {
   EXPECT_GT(field.displacement[0].dot(f.front), 0.5 * field.displacement[0].norm());
 }
 
+// The linear muscle of that name on face_landmarks() in frame().
+LinearMuscle placed_linear(const std::string& name) {
+  const FaceMuscles m = place_face_muscles(face_landmarks(), frame());
+  const LinearMuscle* found = named(m.linear, name);
+  if (!found) throw std::runtime_error("no muscle " + name);
+  return *found;
+}
+
+// The muscle reaches every point and moves each mostly (more than `share`
+// of its motion) along `direction`.
+void expect_moves_along(const LinearMuscle& m, const std::vector<Vec3>& points, const Vec3& direction, double share) {
+  Points at(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t k = 0; k < points.size(); ++k) at.row(static_cast<Eigen::Index>(k)) = points[k].transpose();
+  const MuscleField field = linear_field(m, at);
+  ASSERT_EQ(field.vertices.size(), points.size()) << m.name;
+  for (const Vec3& d : field.displacement) EXPECT_GT(d.dot(direction), share * d.norm()) << m.name;
+}
+
 TEST(FaceMuscles, TheMentalisLiftsTheChinAndTheLowerLipOnIt) {
   // (it pulled the chin's skin down once, its ends the wrong way round)
   const Landmarks l = face_landmarks();
   const HeadFrame f = frame();
-  const FaceMuscles m = place_face_muscles(l, f);
-  const auto mentalis = std::find_if(m.linear.begin(), m.linear.end(),
-                                     [](const LinearMuscle& x) { return x.name == "mentalis_L"; });
-  ASSERT_NE(mentalis, m.linear.end());
-  EXPECT_GT((mentalis->origin - mentalis->insertion).dot(f.up), 0);
-  const Vec3 lip = l[Landmark::lip_lower_center].position;
-  Points at(2, 3);
-  at.row(0) = (lip - 0.03 * f.width * f.up + 0.03 * f.width * f.left).transpose();  // just below the lip
-  at.row(1) = (lip - 0.12 * f.width * f.up + 0.03 * f.width * f.left).transpose();  // the chin
-  const MuscleField field = linear_field(*mentalis, at);
-  ASSERT_EQ(field.vertices.size(), 2u);
-  for (const Vec3& d : field.displacement) EXPECT_GT(d.dot(f.up), 0.5 * d.norm());
+  const LinearMuscle mentalis = placed_linear("mentalis_L");
+  EXPECT_GT((mentalis.origin - mentalis.insertion).dot(f.up), 0);
+  const Vec3 lip = l[Landmark::lip_lower_center].position, aside = 0.03 * f.width * f.left;
+  expect_moves_along(mentalis, {lip - 0.03 * f.width * f.up + aside, lip - 0.12 * f.width * f.up + aside}, f.up, 0.5);
+}
+
+TEST(FaceMuscles, TheModiolusSlidesTheWholeMouthToItsSide) {
+  // Both corners and both lips' centres move to the subject's left.
+  const Landmarks l = face_landmarks();
+  expect_moves_along(placed_linear("modiolus_L"),
+                     {l[Landmark::mouth_corner_L].position, l[Landmark::mouth_corner_R].position,
+                      l[Landmark::lip_upper_center].position, l[Landmark::lip_lower_center].position},
+                     frame().left, 0.7);
 }
 
 TEST(FaceMuscles, TheLipsOwnMusclesStopAtTheSlit) {
@@ -199,7 +227,7 @@ TEST(FaceMuscles, EverythingScalesWithTheHead) {
 
 TEST(FaceMuscles, MissingEarsAreEstimatedMissingEyesAreRefused) {
   const FaceMuscles m = place_face_muscles(face_landmarks(1.0, false), frame());
-  EXPECT_EQ(m.linear.size(), 33u);
+  EXPECT_EQ(m.linear.size(), 35u);
   ASSERT_EQ(m.estimated.size(), 2u);  // each ear root, once
   EXPECT_NE(m.estimated[0].find("ear_root"), std::string::npos);
   Landmarks l = face_landmarks();

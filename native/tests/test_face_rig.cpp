@@ -42,7 +42,7 @@ Ball ball(double lean = 0.0) {
 TEST(FaceRig, EvaluateIsSparseAdditiveAndDeterministic) {
   const Ball b = ball();
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
-  EXPECT_EQ(rig.muscle_names().size(), 37u);
+  EXPECT_EQ(rig.muscle_names().size(), 39u);
   EXPECT_EQ(rig.muscle_index("no_such_muscle"), -1);
   // Neutral is the rest pose, exactly.
   EXPECT_EQ(evaluate(rig, b.mesh.vertices, {}), b.mesh.vertices);
@@ -74,7 +74,7 @@ TEST(FaceRig, OnACoarseMeshMusclesShorterThanItsTrianglesKeepTheirLength) {
   // the muscle had no length and the whole rig failed to build.
   const Mesh coarse = icosphere(8.0, 1);
   const FaceRig rig = build_face_rig(coarse, ball_face_landmarks(), ball_face_frame());
-  EXPECT_EQ(rig.muscle_names().size(), 37u);
+  EXPECT_EQ(rig.muscle_names().size(), 39u);
   for (const LinearMuscle& m : rig.muscles.muscles.linear)
     EXPECT_GT((m.insertion - m.origin).norm(), 0.01 * ball_face_frame().width) << m.name;
 }
