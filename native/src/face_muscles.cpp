@@ -257,9 +257,15 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   add("corrugator", root, bi, {35, 1.0, 1.4, 0.20});
   // Depressor supercilii, standing in for the orbital orbicularis oculi as
   // well: from the orbit's rim above the inner eye corner to the brow's
-  // middle, its cone over the whole brow: lowers the brow, its outer part
-  // inwards too. The corrugator alone moves only the brow's inner end.
-  add("depressor_supercilii", face.eye_inner(s) + face.offset(s, 0, 0.03, 0), bm, {50, 1.0, 2.0, 0.15});
+  // middle: lowers the brow, its outer part inwards too (the corrugator
+  // alone moves only the brow's inner end). Its cone (70 degrees, reaching
+  // 3 times its length from the fall-off's start at 1.6) takes in the
+  // forehead above, which ICT's artist's browDown lowers and draws in with
+  // the brow, 3-5 % IOD. It pulls along the skin (as the frontalis does, so
+  // with the skin's normal at its own scale): pulled straight, the brow
+  // went down and into the head, where the artist's bulges forwards over
+  // the eye. ARKit's browDown against ICT's: cosine 0.27 -> 0.65.
+  add("depressor_supercilii", face.eye_inner(s) + face.offset(s, 0, 0.03, 0), bm, {70, 1.6, 3.0, 0.20, 1.0});
 }
 
 SphincterMuscle sphincter(const Face& face, const std::string& name, const Vec3& centre, const Vec3& across,

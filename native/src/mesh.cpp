@@ -107,11 +107,6 @@ std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices) 
   return out;
 }
 
-Vec3 triangle_normal(const Points& x, const Eigen::Vector3i& c) {
-  const Vec3 a = x.row(c[0]).transpose();
-  return (x.row(c[1]).transpose() - a).cross(x.row(c[2]).transpose() - a);
-}
-
 bool faces_back(const Points& rest, const Points& x, const Eigen::Vector3i& c) {
   const Vec3 before = triangle_normal(rest, c);
   return before.squaredNorm() > 0 && before.dot(triangle_normal(x, c)) <= 0;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <optional>
 #include <tuple>
 #include <string>
@@ -35,30 +36,55 @@ constexpr int kPairPasses = 4;
 // (browInnerUp's cosine 0.759 / 0.760 / 0.755 on ICT 7000-7011).
 constexpr double kAlongSkinScale = 0.5;
 
-// The skin's normals for the muscles that pull along it, at the scale of
-// the shortest of them (kAlongSkinScale), over the skin within that scale
-// of where they reach (the frontalis: a quarter of the scan's skin); none
-// when no muscle does.
-std::optional<NormalsAtScale> normals_for_sliding(const Mesh& mesh, const std::vector<char>& skin,
-                                                  const Topology& topo, const std::vector<LinearMuscle>& muscles,
-                                                  const VertexRuns& runs) {
-  std::vector<const LinearMuscle*> sliding;
-  double shortest = INFINITY;
-  for (const LinearMuscle& m : muscles)
-    if (m.along_skin > 0) {
-      sliding.push_back(&m);
-      shortest = std::min(shortest, (m.insertion - m.origin).norm());
-    }
-  if (sliding.empty()) return std::nullopt;
-  const double radius = kAlongSkinScale * shortest;
-  std::vector<char> around(skin.size(), 0);
-  for (const LinearMuscle* m : sliding) {
-    const double reach = (m->falloff_end + radius) * (m->falloff_end + radius);
-    for_each_unskipped(mesh.vertices, &runs, m->origin, reach, [&](Eigen::Index v) {
-      around[v] |= skin[v] && (mesh.vertices.row(v).transpose() - m->origin).squaredNorm() < reach;
-    });
+// Muscles that pull along the skin, in order of length, share one lattice
+// of normals until the next is this many times as long as the one before:
+// the depressor supercilii (0.09 of the scan's width) gets its own, the
+// frontalis bellies (0.21-0.34) share one, each at the scale of its
+// shortest. At the depressor's scale for all, the frontalis' lattice was
+// 14 times as fine and the scan's rig took 13 ms instead of 8; grouped by
+// lengths within twice the shortest, the secondary frontalis of some ICT
+// heads fell into the depressor's group.
+constexpr double kScaleGap = 1.5;
+
+// The skin's normals for the muscles that pull along it, in groups of
+// similar length (kScaleGap), each at the scale of its shortest
+// (kAlongSkinScale) over the skin within that scale of where its muscles
+// reach (the frontalis: a quarter of the scan's skin).
+struct SlidingNormals {
+  std::vector<std::unique_ptr<NormalsAtScale>> lattices;
+  std::vector<int> of;  // by muscle: its lattice, -1 for a muscle that pulls straight
+  SkinNormal operator[](size_t muscle) const {
+    if (of[muscle] < 0) return nullptr;
+    return [&n = *lattices[static_cast<size_t>(of[muscle])]](int v) { return n(v); };
   }
-  return std::optional<NormalsAtScale>(std::in_place, mesh, topo, around, radius);
+};
+
+SlidingNormals sliding_normals(const Mesh& mesh, const std::vector<char>& skin, const Topology& topo,
+                               const std::vector<LinearMuscle>& muscles, const VertexRuns& runs) {
+  SlidingNormals out;
+  out.of.assign(muscles.size(), -1);
+  auto length = [&](size_t i) { return (muscles[i].insertion - muscles[i].origin).norm(); };
+  std::vector<size_t> sliding;
+  for (size_t i = 0; i < muscles.size(); ++i)
+    if (muscles[i].along_skin > 0) sliding.push_back(i);
+  std::stable_sort(sliding.begin(), sliding.end(), [&](size_t a, size_t b) { return length(a) < length(b); });
+  for (size_t first = 0; first < sliding.size();) {
+    const double radius = kAlongSkinScale * std::max(length(sliding[first]), muscles[sliding[first]].falloff_start);
+    size_t last = first;
+    std::vector<char> around(skin.size(), 0);
+    for (; last < sliding.size() && (last == first || length(sliding[last]) <= kScaleGap * length(sliding[last - 1]));
+         ++last) {
+      const LinearMuscle& m = muscles[sliding[last]];
+      const double reach = (m.falloff_end + radius) * (m.falloff_end + radius);
+      for_each_unskipped(mesh.vertices, &runs, m.origin, reach, [&](Eigen::Index v) {
+        around[v] |= skin[v] && (mesh.vertices.row(v).transpose() - m.origin).squaredNorm() < reach;
+      });
+      out.of[sliding[last]] = static_cast<int>(out.lattices.size());
+    }
+    out.lattices.push_back(std::make_unique<NormalsAtScale>(mesh, topo, around, radius));
+    first = last;
+  }
+  return out;
 }
 
 // Each right muscle (`<name>_R`) as the mirror image of its left partner:
@@ -460,11 +486,9 @@ std::vector<MuscleField> muscle_fields(const Mesh& mesh, const Topology& topo, c
                                        const JawRig* jaw, const EyelidRig* lids) {
   std::vector<MuscleField> fields;
   const VertexRuns runs = vertex_runs(mesh.vertices);
-  const std::optional<NormalsAtScale> normals = normals_for_sliding(mesh, skin, topo, muscles.linear, runs);
-  SkinNormal normal;
-  if (normals) normal = [&n = *normals](int v) { return n(v); };
-  for (const LinearMuscle& m : muscles.linear)
-    fields.push_back(linear_field(m, mesh.vertices, &skin, normal, &runs));
+  const SlidingNormals normals = sliding_normals(mesh, skin, topo, muscles.linear, runs);
+  for (size_t i = 0; i < muscles.linear.size(); ++i)
+    fields.push_back(linear_field(muscles.linear[i], mesh.vertices, &skin, normals[i], &runs));
   for (const SphincterMuscle& m : muscles.sphincters) fields.push_back(sphincter_field(m, mesh.vertices, &skin));
   // Each alone first; the quick test passes most as they are.
   FoldTest test(mesh, topo, fields, jaw, lids);

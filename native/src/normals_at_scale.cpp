@@ -66,9 +66,7 @@ NormalsAtScale::NormalsAtScale(const Mesh& mesh, const Topology& topo, const std
   for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::floor(size[a] / step_)) + 1 + 2 * kPad;
   sums_.assign(static_cast<size_t>(dims_[0]) * dims_[1] * dims_[2], Vec3::Zero());
   for (const auto& face : faces)
-    for_each_corner((face.first - low_) / step_, [&](int i, int j, int k, double w) {
-      sums_[static_cast<size_t>(node(i, j, k))] += w * face.second;
-    });
+    for_each_node((face.first - low_) / step_, [&](size_t n, double w) { sums_[n] += w * face.second; });
   // (1, 2, 1) / 4 along each axis, line by line (a line's ends miss a
   // neighbour; the pad keeps the sums away from them)
   std::vector<Vec3> blurred(sums_.size());
@@ -89,6 +87,23 @@ NormalsAtScale::NormalsAtScale(const Mesh& mesh, const Topology& topo, const std
   }
 }
 
+template <class F>
+void NormalsAtScale::for_each_node(const Vec3& u, F&& f) const {
+  const int i = static_cast<int>(u.x()), j = static_cast<int>(u.y()), k = static_cast<int>(u.z());
+  // (inside, as every face's centre is: the 8 nodes by offset from the
+  // first, with no bounds to test; a vertex may lie outside)
+  if (i >= 0 && j >= 0 && k >= 0 && i + 1 < dims_[0] && j + 1 < dims_[1] && k + 1 < dims_[2]) {
+    const size_t first = static_cast<size_t>(node(i, j, k)), row = size_t(dims_[0]), layer = row * size_t(dims_[1]);
+    for_each_corner(u, [&](int a, int b, int c, double w) {
+      f(first + size_t(a - i) + size_t(b - j) * row + size_t(c - k) * layer, w);
+    });
+    return;
+  }
+  for_each_corner(u, [&](int a, int b, int c, double w) {
+    if (const long n = node(a, b, c); n >= 0) f(static_cast<size_t>(n), w);
+  });
+}
+
 long NormalsAtScale::node(int i, int j, int k) const {
   if (i < 0 || j < 0 || k < 0 || i >= dims_[0] || j >= dims_[1] || k >= dims_[2]) return -1;
   return (static_cast<long>(k) * dims_[1] + j) * dims_[0] + i;
@@ -106,9 +121,7 @@ Vec3 NormalsAtScale::at(const Vec3& p) const {
   const Vec3 u = (p - low_) / step_;
   if (!(u.minCoeff() >= 0)) return Vec3::Zero();  // (NaN too)
   Vec3 sum = Vec3::Zero();
-  for_each_corner(u, [&](int i, int j, int k, double w) {
-    if (const long n = node(i, j, k); n >= 0) sum += w * sums_[static_cast<size_t>(n)];
-  });
+  for_each_node(u, [&](size_t n, double w) { sum += w * sums_[n]; });
   return sum.squaredNorm() > 0 ? Vec3(sum.normalized()) : Vec3::Zero();
 }
 

@@ -200,7 +200,7 @@ const MuscleField& field_named(const FaceRig& rig, const std::string& name) {
   throw std::runtime_error("no field " + name);
 }
 
-TEST(FaceRig, TheFrontalisLiftsTheBrowAlongTheForeheadNotIntoIt) {
+TEST(FaceRig, TheFrontalisAndTheBrowDepressorPullAlongTheForeheadNotIntoIt) {
   const Ball b = ball();
   const FaceRig rig = build_face_rig(b.mesh, b.l, b.f);
   // The same muscles pulling straight at their origins, as a rig file
@@ -208,7 +208,7 @@ TEST(FaceRig, TheFrontalisLiftsTheBrowAlongTheForeheadNotIntoIt) {
   auto straight = nlohmann::json::parse(rig_to_json(rig));
   for (auto& m : straight["muscles"]) m.erase("along_skin");
   const FaceRig waters = rig_from_json(straight.dump(), b.mesh);
-  for (const char* name : {"frontalis_inner_L", "frontalis_outer_R", "frontalis_secondary_L"}) {
+  for (const char* name : {"frontalis_inner_L", "frontalis_outer_R", "frontalis_secondary_L", "depressor_supercilii_L"}) {
     const double bent = across_the_ball(field_named(rig, name), b.mesh.vertices);
     const double chord = across_the_ball(field_named(waters, name), b.mesh.vertices);
     EXPECT_GT(chord, 0.1) << name;  // the chord to the origin dives into the ball
@@ -216,6 +216,15 @@ TEST(FaceRig, TheFrontalisLiftsTheBrowAlongTheForeheadNotIntoIt) {
   }
   // Muscles that do not slide over the skull pull as Waters' do.
   EXPECT_EQ(field_named(rig, "zygomatic_major_L").displacement, field_named(waters, "zygomatic_major_L").displacement);
+  // The short depressor supercilii takes the skin's normals at its own
+  // scale, and leaves the frontalis' at theirs: the frontalis pulls the
+  // same whether or not the depressor slides too.
+  auto depressor_straight = nlohmann::json::parse(rig_to_json(rig));
+  for (auto& m : depressor_straight["muscles"])
+    if (m["name"].get<std::string>().rfind("depressor_supercilii", 0) == 0) m.erase("along_skin");
+  const FaceRig only_frontalis = rig_from_json(depressor_straight.dump(), b.mesh);
+  EXPECT_EQ(field_named(only_frontalis, "frontalis_inner_L").displacement,
+            field_named(rig, "frontalis_inner_L").displacement);
 }
 
 TEST(RigJson, RoundTripPosesTheSame) {

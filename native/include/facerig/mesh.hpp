@@ -37,7 +37,11 @@ struct Mesh {
 std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices);
 
 // The triangle with corners c (rows of x): its normal, twice its area long.
-Vec3 triangle_normal(const Points& x, const Eigen::Vector3i& c);
+// (inline: the fold tests ask for it hundreds of thousands of times a rig)
+inline Vec3 triangle_normal(const Points& x, const Eigen::Vector3i& c) {
+  const Vec3 a = x.row(c[0]).transpose();
+  return (x.row(c[1]).transpose() - a).cross(x.row(c[2]).transpose() - a);
+}
 
 // Whether the triangle with corners c (rows of `rest` and `x`), not
 // degenerate at rest, faces the other way at x, or has no area there.

@@ -38,6 +38,10 @@ class NormalsAtScale {
  private:
   // The lattice node at (i, j, k), or -1 outside.
   long node(int i, int j, int k) const;
+  // f(node, trilinear weight) for the nodes round the lattice point u (in
+  // steps from node (0, 0, 0)) that lie in the lattice.
+  template <class F>
+  void for_each_node(const Vec3& u, F&& f) const;
   // The normal at the point p.
   Vec3 at(const Vec3& p) const;
 
