@@ -26,8 +26,11 @@ constexpr int kUnfoldRounds = 30;
 // Passes over the muscles that contract together (unfold_together).
 constexpr int kPairPasses = 4;
 // A muscle that pulls along the skin (LinearMuscle::along_skin) takes the
-// skin's normal at this share of its length (the frontalis: about 0.14 of
-// the head's width): the skull's curve, not the skin's. With normals
+// skin's normal at this share of its length, or of its fall-off's start
+// where that lies beyond its insertion (its pull is strongest there: the
+// depressor supercilii's, 1.6 times its length; at its length its lattice
+// was 4 times as fine, and the scan's rig build 29 % over session 21's
+// code instead of 15 %, in paired runs): the skull's curve, not the skin's. With normals
 // averaged evenly within 0.1 of the length, they turned with the eye
 // socket's curve and the upper lid's crease, the frontalis bellies bent
 // their pulls apart there, and surprise folded 1-5 triangles by the inner
@@ -39,8 +42,8 @@ constexpr double kAlongSkinScale = 0.5;
 // Muscles that pull along the skin, in order of length, share one lattice
 // of normals until the next is this many times as long as the one before:
 // the depressor supercilii (0.09 of the scan's width) gets its own, the
-// frontalis bellies (0.21-0.34) share one, each at the scale of its
-// shortest. At the depressor's scale for all, the frontalis' lattice was
+// frontalis bellies (0.21-0.34) share one, each at the scale
+// (kAlongSkinScale) of its shortest. At the depressor's scale for all, the frontalis' lattice was
 // 14 times as fine and the scan's rig took 13 ms instead of 8; grouped by
 // lengths within twice the shortest, the secondary frontalis of some ICT
 // heads fell into the depressor's group.
@@ -48,8 +51,9 @@ constexpr double kScaleGap = 1.5;
 
 // The skin's normals for the muscles that pull along it, in groups of
 // similar length (kScaleGap), each at the scale of its shortest
-// (kAlongSkinScale) over the skin within that scale of where its muscles
-// reach (the frontalis: a quarter of the scan's skin).
+// (kAlongSkinScale: its length or fall-off start) over the skin within
+// that scale of where its muscles reach (the frontalis: a quarter of the
+// scan's skin).
 struct SlidingNormals {
   std::vector<std::unique_ptr<NormalsAtScale>> lattices;
   std::vector<int> of;  // by muscle: its lattice, -1 for a muscle that pulls straight
