@@ -256,16 +256,25 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   const Vec3 root(0.0, bi.y() - 0.03 * face.w(), bi.z());
   add("corrugator", root, bi, {35, 1.0, 1.4, 0.20});
   // Depressor supercilii, standing in for the orbital orbicularis oculi as
-  // well: from the orbit's rim above the inner eye corner to the brow's
-  // middle: lowers the brow, its outer part inwards too (the corrugator
-  // alone moves only the brow's inner end). Its cone (70 degrees, reaching
-  // 3 times its length from the fall-off's start at 1.6) takes in the
-  // forehead above, which ICT's artist's browDown lowers and draws in with
-  // the brow, 3-5 % IOD. It pulls along the skin (as the frontalis does, so
-  // with the skin's normal at its own scale): pulled straight, the brow
-  // went down and into the head, where the artist's bulges forwards over
-  // the eye. ARKit's browDown against ICT's: cosine 0.27 -> 0.65.
-  add("depressor_supercilii", face.eye_inner(s) + face.offset(s, 0, 0.03, 0), bm, {70, 1.6, 3.0, 0.20, 1.0});
+  // well: from the orbit's medial rim, beside the nose's bridge at about the
+  // inner eye corner's height (0.12 W below the brow's inner end and 0.02 W
+  // nearer the midline), to the brow's middle: lowers the brow, its outer
+  // part inwards too (the corrugator alone moves only the brow's inner
+  // end). Its cone (70 degrees, reaching 3 times its length from the fall-
+  // off's start at 1.6) takes in the forehead above, which ICT's artist's
+  // browDown lowers and draws in with the brow, 3-5 % IOD. It pulls along
+  // the skin (as the frontalis does, so with the skin's normal at its own
+  // scale): pulled straight, the brow went down and into the head, where
+  // the artist's bulges forwards over the eye.
+  // The origin follows the brow, not the eye's corner: ICT's brows begin
+  // half as far from the midline as the eyes' inner corners, and from
+  // above the corner the pull drew the inner brow outwards, against the
+  // corrugator (ICT 7009 decimated to 15 %, whose brow is found nearer
+  // still: out 1.6 % IOD in anger). ARKit's browDown against ICT's (ICT
+  // 7000-7011, mean): cosine 0.27 pulled straight from above the corner,
+  // 0.66 along the skin, 0.80 from here (0.70 0.06 W below the brow,
+  // 0.81 0.14 W below); strength 0.14, the artist's size.
+  add("depressor_supercilii", bi + face.offset(s, -0.02, -0.12, 0), bm, {70, 1.6, 3.0, 0.14, 1.0});
 }
 
 SphincterMuscle sphincter(const Face& face, const std::string& name, const Vec3& centre, const Vec3& across,

@@ -39,14 +39,16 @@ constexpr int kPairPasses = 4;
 // (browInnerUp's cosine 0.759 / 0.760 / 0.755 on ICT 7000-7011).
 constexpr double kAlongSkinScale = 0.5;
 
-// Muscles that pull along the skin, in order of length, share one lattice
-// of normals until the next is this many times as long as the one before:
-// the depressor supercilii (0.09 of the scan's width) gets its own, the
-// frontalis bellies (0.21-0.34) share one, each at the scale
-// (kAlongSkinScale) of its shortest. At the depressor's scale for all, the frontalis' lattice was
-// 14 times as fine and the scan's rig took 13 ms instead of 8; grouped by
-// lengths within twice the shortest, the secondary frontalis of some ICT
-// heads fell into the depressor's group.
+// Muscles that pull along the skin, in order of scale (kAlongSkinScale's
+// length or fall-off start), share one lattice of normals until the next's
+// scale is this many times the one before's: each lattice is at the scale
+// of its group's first. On the scan the frontalis bellies (0.21-0.34 of the
+// width) and the depressor supercilii (0.23) share one. A depressor of
+// 0.09 once had its own: at its scale for all, the frontalis' lattice was
+// 14 times as fine and the scan's rig took 13 ms instead of 8. Grouped by
+// length, the depressor (0.14-0.17 long, fall-off start 0.23-0.27) lay
+// right at the gap from the secondary frontalis (0.17-0.21), on one side of
+// it or the other by the head.
 constexpr double kScaleGap = 1.5;
 
 // The skin's normals for the muscles that pull along it, in groups of
@@ -67,16 +69,18 @@ SlidingNormals sliding_normals(const Mesh& mesh, const std::vector<char>& skin, 
                                const std::vector<LinearMuscle>& muscles, const VertexRuns& runs) {
   SlidingNormals out;
   out.of.assign(muscles.size(), -1);
-  auto length = [&](size_t i) { return (muscles[i].insertion - muscles[i].origin).norm(); };
+  auto scale = [&](size_t i) {
+    return std::max((muscles[i].insertion - muscles[i].origin).norm(), muscles[i].falloff_start);
+  };
   std::vector<size_t> sliding;
   for (size_t i = 0; i < muscles.size(); ++i)
     if (muscles[i].along_skin > 0) sliding.push_back(i);
-  std::stable_sort(sliding.begin(), sliding.end(), [&](size_t a, size_t b) { return length(a) < length(b); });
+  std::stable_sort(sliding.begin(), sliding.end(), [&](size_t a, size_t b) { return scale(a) < scale(b); });
   for (size_t first = 0; first < sliding.size();) {
-    const double radius = kAlongSkinScale * std::max(length(sliding[first]), muscles[sliding[first]].falloff_start);
+    const double radius = kAlongSkinScale * scale(sliding[first]);
     size_t last = first;
     std::vector<char> around(skin.size(), 0);
-    for (; last < sliding.size() && (last == first || length(sliding[last]) <= kScaleGap * length(sliding[last - 1]));
+    for (; last < sliding.size() && (last == first || scale(sliding[last]) <= kScaleGap * scale(sliding[last - 1]));
          ++last) {
       const LinearMuscle& m = muscles[sliding[last]];
       const double reach = (m.falloff_end + radius) * (m.falloff_end + radius);

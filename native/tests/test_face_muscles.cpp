@@ -189,6 +189,32 @@ TEST(FaceMuscles, TheModiolusSlidesTheWholeMouthToItsSide) {
                      frame().left, 0.7);
 }
 
+TEST(FaceMuscles, TheDepressorSuperciliiLowersTheBrowAndDrawsItIn) {
+  // Wherever the brow's inner end is found, above the eye's inner corner or
+  // nearer the midline (ICT's brows begin about halfway), both its ends move
+  // down and not outwards: from above the corner the pull once drew a brow
+  // found near the midline outwards, against the corrugator.
+  const HeadFrame f = frame();
+  for (double inner_x : {1.5, 0.75, 0.5}) {
+    Landmarks l = face_landmarks();
+    l[Landmark::brow_inner_L].position.x() = inner_x;
+    const FaceMuscles m = place_face_muscles(l, f);
+    const LinearMuscle* found = named(m.linear, "depressor_supercilii_L");
+    ASSERT_NE(found, nullptr);
+    LinearMuscle straight = *found;  // its pull before the rig bends it along the skin
+    straight.along_skin = 0;
+    const Vec3 inner = l[Landmark::brow_inner_L].position, outer = l[Landmark::brow_outer_L].position;
+    Points at(2, 3);
+    at << inner.transpose(), (0.5 * (inner + outer)).transpose();
+    const MuscleField field = linear_field(straight, at);
+    ASSERT_EQ(field.vertices.size(), 2u) << inner_x;
+    for (const Vec3& d : field.displacement) {
+      EXPECT_GT(d.dot(-f.up), 0.5 * d.norm()) << inner_x;
+      EXPECT_GE(d.dot(-f.left), 0) << inner_x;
+    }
+  }
+}
+
 TEST(FaceMuscles, TheLipsOwnMusclesStopAtTheSlit) {
   // The upper lip's muscles leave the lower lip's centre still, the lower
   // lip's the upper's; both reach past the slit by its corners, where the

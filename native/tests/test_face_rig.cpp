@@ -216,15 +216,22 @@ TEST(FaceRig, TheFrontalisAndTheBrowDepressorPullAlongTheForeheadNotIntoIt) {
   }
   // Muscles that do not slide over the skull pull as Waters' do.
   EXPECT_EQ(field_named(rig, "zygomatic_major_L").displacement, field_named(waters, "zygomatic_major_L").displacement);
-  // The short depressor supercilii takes the skin's normals at its own
-  // scale, and leaves the frontalis' at theirs: the frontalis pulls the
-  // same whether or not the depressor slides too.
-  auto depressor_straight = nlohmann::json::parse(rig_to_json(rig));
-  for (auto& m : depressor_straight["muscles"])
-    if (m["name"].get<std::string>().rfind("depressor_supercilii", 0) == 0) m.erase("along_skin");
-  const FaceRig only_frontalis = rig_from_json(depressor_straight.dump(), b.mesh);
-  EXPECT_EQ(field_named(only_frontalis, "frontalis_inner_L").displacement,
-            field_named(rig, "frontalis_inner_L").displacement);
+  // A sliding muscle of another scale (the depressor at a quarter of its
+  // length) takes the skin's normals at its own, and leaves the frontalis'
+  // at theirs: the frontalis pulls the same whether or not it slides too.
+  auto with_short = nlohmann::json::parse(rig_to_json(rig));
+  for (const auto& m : nlohmann::json(with_short["muscles"]))
+    if (m["name"] == "depressor_supercilii_L") {
+      auto shorter = m;
+      shorter["name"] = "short_depressor_L";
+      for (int k = 0; k < 3; ++k)
+        shorter["insertion"][k] = 0.75 * m["origin"][k].get<double>() + 0.25 * m["insertion"][k].get<double>();
+      for (const char* radius : {"falloff_start", "falloff_end"}) shorter[radius] = 0.25 * m[radius].get<double>();
+      with_short["muscles"].push_back(shorter);
+    }
+  const FaceRig both = rig_from_json(with_short.dump(), b.mesh);
+  ASSERT_GE(both.muscle_index("short_depressor_L"), 0);
+  EXPECT_EQ(field_named(both, "frontalis_inner_L").displacement, field_named(rig, "frontalis_inner_L").displacement);
 }
 
 TEST(RigJson, RoundTripPosesTheSame) {
