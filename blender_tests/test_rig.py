@@ -230,18 +230,15 @@ class SharedHeadsRigTest(unittest.TestCase):
         # ICT 7006 at a seventh of its faces: both corners of the left eye
         # were found on one vertex, its orbicularis oculi had no width and
         # there was no rig at all. That eye's corners are now the right
-        # eye's mirrored. Its upper lip's centre is found off the lip at this
-        # coarseness and stays in disgust; the nose wings rise.
+        # eye's mirrored. Its upper lip's centre is found just past the
+        # mouth's slit at this coarseness, and stayed in disgust until the
+        # lip muscles' pull faded out past the slit instead of stopping there.
         (obj, _), = helpers.ict_textured_heads((7006,))
         head = rig_checks.Head(helpers.decimated(obj, 0.143), arkit=True)
         self.assertTrue(any("mirrored from the right eye" in n for n in head.rig.notes), head.rig.notes)
         for r in rig_checks.run_checks(head, False, True, True):
             with self.subTest(check=r.check):
-                if r.check == "disgust":
-                    for wing in ("nose_wing_L", "nose_wing_R"):
-                        self.assertGreater(head.moved("disgust", wing)[1], 0.5, r.detail)
-                else:
-                    self.assertTrue(r.passed, "%s: %s" % (r.check, r.detail))
+                self.assertTrue(r.passed, "%s: %s" % (r.check, r.detail))
 
     def test_makehuman_head_passes(self):
         # Another topology, coarse, no texture (its upper lip rose 0.2 % IOD in disgust).

@@ -20,6 +20,7 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kBone = 0.03;  // origins lie this far (in W) under the skin
 constexpr double kSlitMargin = 0.2;  // see add_side's bound
+constexpr double kSlitBand = 0.1;    // likewise
 
 Vec3 lerp(const Vec3& a, const Vec3& b, double t) { return a + t * (b - a); }
 
@@ -142,6 +143,11 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // the scan and the MediaPipe mask. Towards the corners the bound gives way
   // by up to kSlitMargin of the lips' height: the sample head's corner vertex
   // lies 2.5 % IOD below the plane, the mask's lower lip centre 2 % below.
+  // Past the bound the pull fades out over a tenth of the lips' height
+  // (kSlitBand): inside the mouth the lips' lining runs along the plane, and
+  // noise of 3e-4 of the head's size put its vertices on either side,
+  // moving whole or not at all (ICT 7007's disgust folded 2 triangles
+  // there). ICT's artist comparisons do not change.
   const Face::Slit slit = face.slit();
   auto bound = [&](int above) {
     LinearMuscle& m = out.back();
@@ -150,6 +156,7 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
     m.bound_across = slit.across;
     m.bound_half = slit.half;
     m.bound_margin = kSlitMargin * slit.lips;
+    m.bound_band = kSlitBand * slit.lips;
   };
   const Vec3 mouth = face.mouth(s), up = face.lip_upper(), low = face.lip_lower();
   const Vec3 ear = face.ear_root(s), wing = face.nose_wing(s);

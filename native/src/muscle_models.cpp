@@ -7,9 +7,15 @@ namespace facerig {
 
 namespace {
 
-bool beyond_bound(const LinearMuscle& m, const Vec3& p) {
+// How much of its pull the bound leaves the skin at p (LinearMuscle::bound_band).
+double within_bound(const LinearMuscle& m, const Vec3& p) {
+  if (m.bound_normal.squaredNorm() == 0) return 1;
   const double t = std::min(1.0, std::abs((p - m.bound_point).dot(m.bound_across)) / m.bound_half);
-  return (p - m.bound_point).dot(m.bound_normal) < -m.bound_margin * t * t;
+  const double past = -((p - m.bound_point).dot(m.bound_normal) + m.bound_margin * t * t);
+  if (past <= 0) return 1;
+  if (!(past < m.bound_band)) return 0;
+  const double u = 1 - past / m.bound_band;
+  return u * u * (3 - 2 * u);
 }
 
 // The unit pull u bent towards the skin's surface (normal n) by `share`.
@@ -40,8 +46,8 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
   if (!(m.falloff_end > m.falloff_start) || m.falloff_start <= 0)
     throw InputError("muscle '" + m.name + "' needs 0 < falloff_start < falloff_end");
   if (!(m.zone_angle > 0)) throw InputError("muscle '" + m.name + "' needs a zone angle above 0");
-  if (m.bound_normal.squaredNorm() > 0 && !(m.bound_half > 0 && m.bound_margin >= 0))
-    throw InputError("muscle '" + m.name + "' needs a bound with half > 0 and margin >= 0");
+  if (m.bound_normal.squaredNorm() > 0 && !(m.bound_half > 0 && m.bound_margin >= 0 && m.bound_band >= 0))
+    throw InputError("muscle '" + m.name + "' needs a bound with half > 0, margin >= 0 and band >= 0");
   if (!(m.along_skin >= 0 && m.along_skin <= 1))
     throw InputError("muscle '" + m.name + "' needs along_skin between 0 and 1");
   const bool bends = m.along_skin > 0;
@@ -66,12 +72,13 @@ MuscleField linear_field(const LinearMuscle& m, const Points& rest, const std::v
     const double d = std::sqrt(d2);
     const double c = along / d;
     if (c <= cos_zone) return;  // outside the cone (or behind the origin)
-    if (beyond_bound(m, rest.row(v).transpose())) return;
+    const double bound = within_bound(m, rest.row(v).transpose());
+    if (bound <= 0) return;
     const double mu = std::acos(std::min(1.0, c));
     const double angular = 0.5 * (1 + std::cos(M_PI * mu / m.zone_angle));
     const double radial = d < m.falloff_start ? std::cos((1 - d / m.falloff_start) * M_PI / 2)
                                               : 0.5 * (1 + std::cos(M_PI * (d - m.falloff_start) / (m.falloff_end - m.falloff_start)));
-    const double amount = m.strength * length * angular * radial;
+    const double amount = m.strength * length * angular * radial * bound;
     if (amount <= 0) return;
     f.vertices.push_back(static_cast<int>(v));
     f.displacement.push_back(bends ? amount * along_skin(-to / d, skin_normal(static_cast<int>(v)), m.along_skin)

@@ -30,7 +30,7 @@ Json linear_json(const LinearMuscle& m) {
             {"along_skin", m.along_skin}};
   if (m.bound_normal.squaredNorm() > 0)
     j["bound"] = {{"point", vec(m.bound_point)}, {"normal", vec(m.bound_normal)}, {"across", vec(m.bound_across)},
-                  {"half", m.bound_half}, {"margin", m.bound_margin}};
+                  {"half", m.bound_half}, {"margin", m.bound_margin}, {"band", m.bound_band}};
   return j;
 }
 
@@ -180,6 +180,7 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
           l.bound_across = vec(b.at("across"));
           l.bound_half = b.at("half").get<double>();
           l.bound_margin = b.at("margin").get<double>();
+          l.bound_band = b.value("band", 0.0);  // (a rig written before bounds faded in cuts off)
         }
         rig.muscles.muscles.linear.push_back(l);
       } else if (type == "sphincter") {

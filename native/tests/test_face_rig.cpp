@@ -246,7 +246,15 @@ TEST(RigJson, RoundTripPosesTheSame) {
   add_control(p, rig, "blink", 1);
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
   add_control(p, rig, "frontalis_inner", 0.8);  // (a muscle that pulls along the skin)
+  add_control(p, rig, "levator_labii_superioris", 0.6);  // (one bound at the slit, fading in from it)
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
+  // A rig written before bounds faded in reads as one that cuts off there.
+  auto cut = nlohmann::json::parse(rig_to_json(rig));
+  int bands = 0;
+  for (auto& m : cut["muscles"])
+    if (m.contains("bound")) bands += static_cast<int>(m["bound"].erase("band"));
+  EXPECT_GT(bands, 0);
+  for (const LinearMuscle& m : rig_from_json(cut.dump(), b.mesh).muscles.muscles.linear) EXPECT_EQ(m.bound_band, 0) << m.name;
   Pose pucker;  // (a sphincter that pushes the lips forwards)
   add_control(pucker, rig, "orbicularis_oris_peripheral", 1);
   const Points pursed = evaluate(rig, b.mesh.vertices, pucker);

@@ -77,9 +77,11 @@ TEST(LinearMuscle, OnlyItsZoneMoves) {
   EXPECT_TRUE(linear_field(m, rest, &none).vertices.empty());
 }
 
-TEST(LinearMuscle, ABoundStopsItAtAPlaneGivingWayTowardsItsEnds) {
-  // The plane y = 0, across along z over half a width of 1, giving way by
-  // up to 0.2 there: a lip's muscle, the slit, the mouth's corners.
+// muscle() bound by the plane y = 0, across along z over half a width of
+// 1, giving way by up to 0.2 there (a lip's muscle, the slit, the mouth's
+// corners), its pull fading out over `band` past the plane; and `free`, the
+// same without a bound.
+LinearMuscle bounded(double band, LinearMuscle& free) {
   LinearMuscle m = muscle();
   m.zone_angle = M_PI / 3;
   m.bound_point = Vec3(3, 0, 0);
@@ -87,16 +89,44 @@ TEST(LinearMuscle, ABoundStopsItAtAPlaneGivingWayTowardsItsEnds) {
   m.bound_across = Vec3(0, 0, 1);
   m.bound_half = 1;
   m.bound_margin = 0.2;
-  const LinearMuscle free = [&] {
-    LinearMuscle f = m;
-    f.bound_normal = Vec3::Zero();
-    return f;
-  }();
+  m.bound_band = band;
+  free = m;
+  free.bound_normal = Vec3::Zero();
+  return m;
+}
+
+TEST(LinearMuscle, ABoundStopsItAtAPlaneGivingWayTowardsItsEnds) {
+  LinearMuscle free;
+  const LinearMuscle m = bounded(0, free);
   for (const Vec3& p : {Vec3(3, 0.3, 0), Vec3(3, 0, 0), Vec3(3, -0.15, 1.2)})  // on its side, on the plane, given way to
     EXPECT_TRUE(moved(m, p).isApprox(moved(free, p))) << p.transpose();
   for (const Vec3& p : {Vec3(3, -0.3, 0), Vec3(3, -0.1, 0.5), Vec3(3, -0.25, 1.2)}) {
     EXPECT_GT(moved(free, p).norm(), 0) << p.transpose();
     EXPECT_EQ(moved(m, p), Vec3::Zero()) << p.transpose();
+  }
+}
+
+TEST(LinearMuscle, ABoundsBandFadesThePullOutPastItsPlane) {
+  // A band of 0.2: on its side and on the plane (or the plane given way to)
+  // the skin moves as without a bound, half at half the band past it,
+  // nothing beyond the band, and nothing jumps in between (a smoothstep: its
+  // slope is at most 1.5 / band).
+  LinearMuscle free;
+  const LinearMuscle m = bounded(0.2, free);
+  for (const Vec3& p : {Vec3(3, 0.1, 0), Vec3(3, 0, 0), Vec3(3, -0.2, 1.2)})
+    EXPECT_TRUE(moved(m, p).isApprox(moved(free, p))) << p.transpose();
+  for (const Vec3& p : {Vec3(3, -0.1, 0), Vec3(3, -0.3, 1.2)})
+    EXPECT_TRUE(moved(m, p).isApprox(0.5 * moved(free, p))) << p.transpose();
+  for (const Vec3& p : {Vec3(3, -0.2, 0), Vec3(3, -0.4, 1.2)}) {
+    EXPECT_GT(moved(free, p).norm(), 0) << p.transpose();
+    EXPECT_EQ(moved(m, p), Vec3::Zero()) << p.transpose();
+  }
+  const double step = 0.01;
+  for (double y = -0.3; y < 0.1; y += step) {
+    const double share = moved(m, Vec3(3, y + step, 0)).norm() / moved(free, Vec3(3, y + step, 0)).norm() -
+                         moved(m, Vec3(3, y, 0)).norm() / moved(free, Vec3(3, y, 0)).norm();
+    EXPECT_GE(share, 0) << y;
+    EXPECT_LE(share, 1.5 * step / m.bound_band + 1e-12) << y;
   }
 }
 
@@ -150,6 +180,9 @@ TEST(LinearMuscle, RefusesMusclesWithoutAShape) {
   m = muscle();
   m.bound_normal = Vec3(0, 1, 0);
   m.bound_half = 0;
+  EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
+  m.bound_half = 1;
+  m.bound_band = -0.1;
   EXPECT_THROW(linear_field(m, points({{1, 0, 0}})), InputError);
   // along the skin: a share outside [0, 1], or no normals to bend it by
   m = muscle();

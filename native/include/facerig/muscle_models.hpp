@@ -51,9 +51,14 @@ struct LinearMuscle {
   // other: when bound_normal is not zero, skin moves only on its side of the
   // plane through bound_point, or less than bound_margin * t^2 behind it,
   // t = min(1, |offset along bound_across (unit)| / bound_half): the lips
-  // meet at the corners (t = 1), where both move.
+  // meet at the corners (t = 1), where both move. Past that plane its
+  // motion fades out over `bound_band` (a smoothstep of the distance past
+  // it over the band; 0 cuts it off at the plane): inside the mouth the
+  // lip's lining runs along the plane, and a scan's noise put its vertices
+  // on either side of it, moving whole or not at all. (Fading in on its own
+  // side instead left a lip's centre found just beside the plane still.)
   Vec3 bound_point = Vec3::Zero(), bound_normal = Vec3::Zero(), bound_across = Vec3::UnitX();
-  double bound_half = 1, bound_margin = 0;
+  double bound_half = 1, bound_margin = 0, bound_band = 0;
 };
 
 // A sphincter (Waters' elliptic muscle): skin inside the ellipse with centre
