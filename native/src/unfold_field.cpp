@@ -31,14 +31,23 @@ constexpr double kSliver = 0.05;
 // neighbours' mean, and a sliver of a noisy scan (noise of a tenth of a
 // percent of the head's size: the sample head's orbicularis oris, a sliver
 // 0.4 % as high as long) turned over under even that. Compounding inside a
-// field dug into it (ICT 7010's smile: a mouth corner rose 1 % IOD, not 10).
+// field dug into it (ICT 7010's smile: a mouth corner rose 1 % IOD, not 10),
+// so it does so only after `rounds` more rounds that still left folds, for
+// `rounds` rounds at most: a dent is better than a fold. Two thin triangles
+// fanned at a cone's edge on ICT 7002 decimated to a quarter (levator labii
+// superioris) and a near-sliver inside the mouth's corner on ICT 7003 at a
+// seventh (the outer orbicularis oris) settled, evened out, where each
+// still turned over; compounded, they went within 3 rounds.
 struct Damping {
   double inside = 1, edge = 1;  // 1 while only evening out
 };
 Damping damping(int round, int rounds, bool any_held) {
   if (round < rounds) return {};
   if (any_held) return {std::pow(kDamping, round - rounds + 1), std::pow(kDamping, round - rounds + 1)};
-  return {kDamping, round < 2 * rounds ? kDamping : std::pow(kDamping, round - 2 * rounds + 1)};
+  if (round < 3 * rounds)
+    return {kDamping, round < 2 * rounds ? kDamping : std::pow(kDamping, round - 2 * rounds + 1)};
+  const double compounded = std::pow(kDamping, round - 3 * rounds + 1);
+  return {compounded, compounded};
 }
 
 }  // namespace
@@ -122,7 +131,7 @@ int unfold_fields(const std::vector<MuscleField*>& fields, const std::vector<dou
   std::vector<int> next_slot;  // the eased slots, and their new values k_fields at a time
   std::vector<Vec3> next_value, sum(k_fields);
   std::vector<char> at_edge(k_fields);
-  for (int round = 0; round < 3 * rounds && !folds.empty(); ++round) {
+  for (int round = 0; round < 4 * rounds && !folds.empty(); ++round) {
     const Damping damp = damping(round, rounds, held > 0);
     next_slot.clear();
     next_value.clear();

@@ -2,6 +2,7 @@
 // until none does, and nothing it did not reach starts to move.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "facerig/unfold_field.hpp"
@@ -264,6 +265,36 @@ TEST(UnfoldField, LeavesWhatComesAfterToFoldOnItsOwn) {
   const MuscleField before = f;
   EXPECT_EQ(unfold_fields({&f}, {1.0}, grid, topo, 30, 0, then), 0);
   EXPECT_EQ(f.displacement, before.displacement);
+}
+
+TEST(UnfoldField, DampsHarderInsideAFieldThatStillFoldsEvenedOut) {
+  // Grids jittered by up to 0.45 of an edge (thin triangles, as a decimated
+  // head has), pulled towards one side by up to an edge, the pull rising
+  // across less than two edges: at a cone's edge on a coarse mesh. On 3 of
+  // these 400 the corners settled, evened out and damped at a constant rate,
+  // where one triangle still turned over (ICT 7002 decimated to a quarter:
+  // two thin triangles fanned at the levator labii superioris' edge).
+  int folding = 0;
+  for (unsigned seed = 1; seed <= 400; ++seed) {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    Mesh grid = flat_grid(15, 1.0);
+    const double edge = 2.0 / 14;
+    for (Eigen::Index v = 0; v < grid.vertices.rows(); ++v)
+      if (grid.vertices.row(v).cwiseAbs().maxCoeff() < 0.99)
+        grid.vertices.row(v) += Vec3(0.45 * edge * u(random), 0.45 * edge * u(random), 0).transpose();
+    const Topology topo = build_topology(grid, 1e-9);
+    const double pull = 0.5 * edge * (1 + u(random)), from = 0.3 * u(random), over = edge * (1 + 0.5 * u(random));
+    MuscleField f = field_on(grid, 0.8, [&](const Vec3& p) {
+      const double t = std::clamp((p.x() - from) / over, 0.0, 1.0);
+      return Vec3(-pull * t * t * (3 - 2 * t), 0, 0);
+    });
+    if (folds(grid, f) == 0) continue;
+    ++folding;
+    EXPECT_EQ(unfold_field(f, grid, topo, 30), 0) << seed;
+    EXPECT_EQ(folds(grid, f), 0) << seed;
+  }
+  EXPECT_GT(folding, 100);
 }
 
 TEST(UnfoldField, NeverLeavesMoreFoldsThanItFound) {

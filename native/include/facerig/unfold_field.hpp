@@ -14,8 +14,10 @@ namespace facerig {
 // neighbours' (those outside the field count as still and stay so), round
 // by round until no triangle it reaches turns over, for up to `rounds`
 // rounds; then, where folds are left, up to `rounds` more that also damp
-// the corners and the ring round them, and up to `rounds` more that damp
-// them harder round by round. In the first `rounds` rounds a sliver (a
+// the corners and the ring round them, up to `rounds` more that damp those
+// at the field's edge harder round by round, and up to `rounds` more that
+// damp them all harder round by round (to nothing where they must: a dent
+// in the field rather than a fold). In the first `rounds` rounds a sliver (a
 // triangle under 5 % as high as its longest side is long) that turns over
 // is mended by its apex alone instead: the apex's displacement becomes that
 // of the point of the long side beneath it, where the side's two ends'
