@@ -290,28 +290,30 @@ class FoldTest {
   }
 
   bool folds(const Together& t) {
-    ++stamp_;
-    reached_.clear();
     for (size_t m = 0; m < t.fields.size(); ++m) {
       const MuscleField& f = *t.fields[m];
       for (size_t i = 0; i < f.vertices.size(); ++i)
         x_.row(f.vertices[i]) += t.contractions[m] * f.displacement[i].transpose();
-      for (int tri : triangles_.at(&f))
-        if (seen_[tri] != stamp_) {
-          seen_[tri] = stamp_;
-          reached_.push_back(tri);
-        }
     }
     // (as turned_over, with the rest normals worked out once; with the lids
     // or the jaw after them, what those turn over on their own is not the
     // muscles')
     const Afterwards* then = has_after(t) ? &afterwards(t) : nullptr;
-    const bool any = std::any_of(reached_.begin(), reached_.end(), [&](int tri) {
+    auto turns_over = [&](int tri) {
       const Vec3& before = rest_normal_[static_cast<size_t>(tri)];
       if (!(before.squaredNorm() > 0)) return false;
       if (!then) return before.dot(normal(x_, tri)) <= 0;
       return !then->folds_alone(tri) && before.dot(after_normal(x_, tri, then->after)) <= 0;
-    });
+    };
+    // Each triangle a field reaches once, in the fields' order, until one turns over.
+    ++stamp_;
+    bool any = false;
+    for (size_t m = 0; m < t.fields.size() && !any; ++m)
+      for (int tri : triangles_.at(t.fields[m])) {
+        if (seen_[tri] == stamp_) continue;
+        seen_[tri] = stamp_;
+        if ((any = turns_over(tri))) break;
+      }
     for (const MuscleField* f : t.fields)
       for (int v : f->vertices) x_.row(v) = mesh_.vertices.row(v);
     return any;
@@ -365,7 +367,6 @@ class FoldTest {
   std::vector<Vec3> rest_normal_;
   std::unordered_map<const MuscleField*, std::vector<int>> triangles_;
   unsigned stamp_ = 0;
-  std::vector<int> reached_;
   const JawRig* jaw_;
   const EyelidRig* lids_;
   std::map<std::tuple<double, double, double>, Afterwards> afterwards_;
