@@ -279,8 +279,8 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // corrugator (ICT 7009 decimated to 15 %, whose brow is found nearer
   // still: out 1.6 % IOD in anger). ARKit's browDown against ICT's (ICT
   // 7000-7011, mean): cosine 0.27 pulled straight from above the corner,
-  // 0.66 along the skin, 0.80 from here (0.70 0.06 W below the brow,
-  // 0.81 0.14 W below); strength 0.14, the artist's size.
+  // 0.66 along the skin, 0.80 from here (0.70-0.73 from 0.06 W below the
+  // brow, 0.82 from 0.14 W); strength 0.14, the artist's size.
   add("depressor_supercilii", bi + face.offset(s, -0.02, -0.12, 0), bm, {70, 1.6, 3.0, 0.14, 1.0});
 }
 

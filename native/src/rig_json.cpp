@@ -180,7 +180,7 @@ FaceRig rig_from_json(const std::string& text, const Mesh& mesh) {
           l.bound_across = vec(b.at("across"));
           l.bound_half = b.at("half").get<double>();
           l.bound_margin = b.at("margin").get<double>();
-          l.bound_band = b.value("band", 0.0);  // (a rig written before bounds faded in cuts off)
+          l.bound_band = b.value("band", 0.0);  // (a rig written before the pull faded out past the bound cuts off there)
         }
         rig.muscles.muscles.linear.push_back(l);
       } else if (type == "sphincter") {
