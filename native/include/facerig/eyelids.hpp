@@ -66,11 +66,13 @@ struct EyelidOptions {
 };
 
 // How many blinks between open and closed a lid's way is mended at, evenly
-// spaced (every 1/16: the add-on's blink keys, every 1/8 by default, lie on
+// spaced (every 1/32: the add-on's blink keys, every 1/8 by default, lie on
 // knots). Between knots the way is not mended: with 3 knots (every 1/4), 50
 // of 192 ICT heads turned 1-5 triangles over somewhere between them
-// (blinked by 0.05, 0.1, ... 0.95), with 7 28, with 15 16.
-constexpr int kPathKnots = 15;
+// (blinked by 0.05, 0.1, ... 0.95), with 7 28, with 15 16 (1 triangle at
+// the inner eye corner, most at 0.85), with 31 5. 31 cost ICT's rig build
+// 44 -> 51 ms and the scan's 1-4 % (in paired runs).
+constexpr int kPathKnots = 31;
 // Rig files that do not say how many knots their lids have were written with this many.
 constexpr int kOldPathKnots = 3;
 
