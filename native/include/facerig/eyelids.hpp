@@ -71,7 +71,8 @@ struct EyelidOptions {
 // of 192 ICT heads turned 1-5 triangles over somewhere between them
 // (blinked by 0.05, 0.1, ... 0.95), with 7 28, with 15 16 (1 triangle at
 // the inner eye corner, most at 0.85), with 31 5. 31 cost ICT's rig build
-// 44 -> 51 ms and the scan's 1-4 % (in paired runs).
+// 45.0 -> 47.5 ms; the scan's moved within the machine's noise (paired
+// runs of fresh builds).
 constexpr int kPathKnots = 31;
 // Rig files that do not say how many knots their lids have were written with this many.
 constexpr int kOldPathKnots = 3;
