@@ -270,9 +270,9 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // end). Its cone (70 degrees, reaching 3 times its length from the fall-
   // off's start at 1.6) takes in the forehead above, which ICT's artist's
   // browDown lowers and draws in with the brow, 3-5 % IOD. It pulls along
-  // the skin (as the frontalis does, so with the skin's normal at its own
-  // scale): pulled straight, the brow went down and into the head, where
-  // the artist's bulges forwards over the eye.
+  // the skin (as the frontalis does, with the skin's normals at the scale
+  // of the sliding muscles its size): pulled straight, the brow went down
+  // and into the head, where the artist's bulges forwards over the eye.
   // The origin follows the brow, not the eye's corner: ICT's brows begin
   // half as far from the midline as the eyes' inner corners, and from
   // above the corner the pull drew the inner brow outwards, against the

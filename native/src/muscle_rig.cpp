@@ -52,7 +52,7 @@ constexpr double kAlongSkinScale = 0.5;
 constexpr double kScaleGap = 1.5;
 
 // The skin's normals for the muscles that pull along it, in groups of
-// similar length (kScaleGap), each at the scale of its shortest
+// similar scale (kScaleGap), each at the scale of its smallest
 // (kAlongSkinScale: its length or fall-off start) over the skin within
 // that scale of where its muscles reach (the frontalis: a quarter of the
 // scan's skin).

@@ -161,13 +161,15 @@ LinearMuscle placed_linear(const std::string& name) {
 }
 
 // The muscle reaches every point and moves each mostly (more than `share`
-// of its motion) along `direction`.
-void expect_moves_along(const LinearMuscle& m, const std::vector<Vec3>& points, const Vec3& direction, double share) {
+// of its motion) along `direction`; its field there.
+MuscleField expect_moves_along(const LinearMuscle& m, const std::vector<Vec3>& points, const Vec3& direction,
+                               double share) {
   Points at(static_cast<Eigen::Index>(points.size()), 3);
   for (size_t k = 0; k < points.size(); ++k) at.row(static_cast<Eigen::Index>(k)) = points[k].transpose();
   const MuscleField field = linear_field(m, at);
-  ASSERT_EQ(field.vertices.size(), points.size()) << m.name;
+  EXPECT_EQ(field.vertices.size(), points.size()) << m.name;
   for (const Vec3& d : field.displacement) EXPECT_GT(d.dot(direction), share * d.norm()) << m.name;
+  return field;
 }
 
 TEST(FaceMuscles, TheMentalisLiftsTheChinAndTheLowerLipOnIt) {
@@ -196,6 +198,7 @@ TEST(FaceMuscles, TheDepressorSuperciliiLowersTheBrowAndDrawsItIn) {
   // found near the midline outwards, against the corrugator.
   const HeadFrame f = frame();
   for (double inner_x : {1.5, 0.75, 0.5}) {
+    SCOPED_TRACE(inner_x);
     Landmarks l = face_landmarks();
     l[Landmark::brow_inner_L].position.x() = inner_x;
     const FaceMuscles m = place_face_muscles(l, f);
@@ -204,14 +207,8 @@ TEST(FaceMuscles, TheDepressorSuperciliiLowersTheBrowAndDrawsItIn) {
     LinearMuscle straight = *found;  // its pull before the rig bends it along the skin
     straight.along_skin = 0;
     const Vec3 inner = l[Landmark::brow_inner_L].position, outer = l[Landmark::brow_outer_L].position;
-    Points at(2, 3);
-    at << inner.transpose(), (0.5 * (inner + outer)).transpose();
-    const MuscleField field = linear_field(straight, at);
-    ASSERT_EQ(field.vertices.size(), 2u) << inner_x;
-    for (const Vec3& d : field.displacement) {
-      EXPECT_GT(d.dot(-f.up), 0.5 * d.norm()) << inner_x;
-      EXPECT_GE(d.dot(-f.left), 0) << inner_x;
-    }
+    for (const Vec3& d : expect_moves_along(straight, {inner, 0.5 * (inner + outer)}, -f.up, 0.5).displacement)
+      EXPECT_GE(d.dot(-f.left), 0);
   }
 }
 

@@ -246,9 +246,9 @@ TEST(RigJson, RoundTripPosesTheSame) {
   add_control(p, rig, "blink", 1);
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
   add_control(p, rig, "frontalis_inner", 0.8);  // (a muscle that pulls along the skin)
-  add_control(p, rig, "levator_labii_superioris", 0.6);  // (one bound at the slit, fading in from it)
+  add_control(p, rig, "levator_labii_superioris", 0.6);  // (one bound at the slit, fading out past it)
   EXPECT_TRUE(evaluate(back, b.mesh.vertices, p).isApprox(evaluate(rig, b.mesh.vertices, p), 1e-9));
-  // A rig written before bounds faded in reads as one that cuts off there.
+  // A rig written before the pull faded out past a bound reads as one that cuts off there.
   auto cut = nlohmann::json::parse(rig_to_json(rig));
   int bands = 0;
   for (auto& m : cut["muscles"])
