@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <climits>
 #include <cstdint>
 #include <deque>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <unordered_set>
 
 #include "facerig/median.hpp"
+#include "facerig/radial_rays.hpp"
 #include "facerig/radix_sort.hpp"
 #include "facerig/spatial_grid.hpp"
 #include "facerig/sphere_fit.hpp"
@@ -54,10 +56,12 @@ constexpr double kCornerGive = 0.03;
 // Each doubled this many times at most, where triangles are still turned over.
 constexpr int kGiveSteps = 4;
 // untangle_closed may leave the closed eye open this many times the gap a
-// blink closes to (most_gap) while the rims give; meet_rims closes it again
-// after. Held to most_gap itself, the mend stopped short at the inner
-// corners of ICT 7206, 7301 and 7822, which kept 3-6 triangles turned over
-// (1.25 mended 7301 only; 1.5-3 all three, alike).
+// blink closes to (most_gap), or than it was before it, while the rims
+// give; meet_rims closes it again after. Held to most_gap itself, the mend
+// stopped short at the inner corners of ICT 7206, 7301 and 7822, which kept
+// 3-6 triangles turned over (1.25 mended 7301 only; 1.5-3 all three,
+// alike). Allowed only what it was (not 1.5 times that), ICT 7006
+// decimated to a seventh, open 3.5 % IOD at a corner before it, kept 2.
 constexpr double kMendOpens = 1.5;
 // meet_rims, mending what moving a rim vertex turns over, lets the other
 // rim vertices give this share of the eyeball's radius (0.015: 2 failing
@@ -80,6 +84,21 @@ constexpr size_t kMeetTries = 4;
 // 7008's outer corner lies pressed onto the eyeball, and 3 triangles there
 // could not turn back without going nearer.
 constexpr double kMendClearance = 0.002;
+// cover_eyeball pushes the closed lid out over the eyeball this many rounds
+// at most (each round's push makes other triangles the outermost).
+constexpr int kCoverRounds = 4;
+// It leaves the lid passing up to this share of the eyeball's radius short
+// of where it must (a tenth of lid_clearance: on clean ICT heads every
+// shortfall is under 0.0011 R, and pushing them out took 4 rounds each).
+constexpr double kCoverSlack = 0.002;
+// A triangle crossed nearest its corners off the lid (which never move)
+// pushes its lid corners out by at most 1 / kCoverLeast times the shortfall.
+constexpr double kCoverLeast = 0.25;
+// A round of pushes that turns triangles over, or opens the eye past the
+// gap a blink closes to (or what it was), is halved, down to this share.
+constexpr double kCoverLeastShare = 0.125;
+// match_rims_outwards evens the rims' distances out this many rounds at most.
+constexpr int kMatchRounds = 8;
 // round_jutting_skin looks only where the opening is at least this share of its widest.
 constexpr double kJutWidth = 0.25;
 constexpr double kRimAngle = 1.2;  // radians from straight ahead: rims lie nearer (the zone ends at pi/2)
@@ -880,7 +899,7 @@ void untangle_closed(Eyelid& lid, const Mesh& mesh, const Topology& topo, const 
   };
   // (room everywhere, 4 times as much, mended 15 -> 6 triangles over ICT's
   // 20 heads, and opened gaps where nothing needed it)
-  most_gap = std::max(kMendOpens * most_gap, eyelid_gap(before, lid));
+  most_gap = kMendOpens * std::max(most_gap, eyelid_gap(before, lid));
   for (int step = 0;; ++step) {
     const Points last = x;
     untangle_triangles(x, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
@@ -1013,10 +1032,19 @@ Vec3 closing_point(const Points& x, const std::vector<std::pair<double, int>>& r
 }
 
 // The gap between the rims at each rim vertex: from the vertex to the other
-// rim's polyline at its place along the axis (closing_point). eyelid_gap
-// measures across the opening only, its corners left out: there the rims
-// already meet on a fine mesh (round the caruncle they run up and down, and
-// "across" has no meaning).
+// rim's polyline at its place along the axis (closing_point); and at both
+// ends of the span eyelid_gap measures, given to each rim's vertex just
+// beyond that end (moving it onto the other rim narrows the gap there).
+// Between two polylines the gap is largest at a vertex of either or at an
+// end of the span, so the largest of these is the exact largest gap.
+// eyelid_gap measures across the opening only, its corners left out: there
+// the rims already meet on a fine mesh (round the caruncle they run up and
+// down, and "across" has no meaning).
+// Why the ends: on ICT heads decimated to a seventh a rim has 4-6
+// vertices, and the chord from a rim's end at the corner to its next vertex
+// a third of the eyeball's radius on ran across the opening where no vertex
+// of either rim lay: measured at the vertices alone, 16 of 24 eyes closed
+// to under 1 % IOD, but 2-7 % was left open there, and the eyeball showed.
 std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
   std::vector<RimGap> out;
   if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return out;
@@ -1026,6 +1054,18 @@ std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
     const auto& other = rim == &upper ? lower : upper;
     for (const auto& [s, v] : *rim)
       out.push_back({(x.row(v).transpose() - closing_point(x, other, *rim, s)).norm(), s, v, rim == &upper, measured(s, span)});
+  }
+  const double trim = kGapTrim * (span.second - span.first);
+  for (const bool first : {true, false}) {
+    const double end = first ? span.first + trim : span.second - trim;
+    const double gap = (closing_point(x, upper, lower, end) - closing_point(x, lower, upper, end)).norm();
+    for (const auto* rim : {&upper, &lower}) {
+      auto beyond = first ? std::upper_bound(rim->begin(), rim->end(), std::make_pair(end, INT_MAX))
+                          : std::lower_bound(rim->begin(), rim->end(), std::make_pair(end, INT_MIN));
+      if (first ? beyond == rim->begin() : beyond == rim->end()) continue;  // (rims that do not overlap)
+      if (first) --beyond;
+      out.push_back({gap, beyond->first, beyond->second, rim == &upper, true});
+    }
   }
   return out;
 }
@@ -1040,7 +1080,8 @@ std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
 // turns no more over; then the next widest, each tried once after every
 // change. First across the opening (where eyelid_gap measures); then, where
 // the closed lid still turns triangles over, at the corners too (beyond its
-// end a rim runs on to the other rim's end: closing_point).
+// end a rim runs on to the other rim's end: closing_point). A rim's end
+// beyond the other rim's end (a blunt corner) goes onto that end.
 // Why: the rims meet on one line, but each rim's polyline runs straight
 // between its own vertices. With a few vertices a rim (decimated ICT heads:
 // 4-12), one rim's edges sag 1.1-1.5 % IOD inside the curve the other's
@@ -1125,7 +1166,16 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
       tried.insert(r);
       const auto own = along_axis(x, pick->upper ? lid.upper_rim : lid.lower_rim, lid);
       const auto other = along_axis(x, pick->upper ? lid.lower_rim : lid.upper_rim, lid);
-      const Vec3 onto = closing_point(x, other, own, pick->s);
+      Vec3 onto = closing_point(x, other, own, pick->s);
+      // (a rim's end beyond the other rim's, at a blunt corner: onto that
+      // end, where the corner closes; the polyline beyond the other's end
+      // runs to this one, so it has no gap of its own)
+      for (const bool first : {true, false}) {
+        const auto& end = first ? own.front() : own.back();
+        const auto& short_end = first ? other.front() : other.back();
+        if (end.second == pick->vertex && (first ? short_end.first > end.first : short_end.first < end.first))
+          onto = x.row(short_end.second).transpose();
+      }
       const double least = std::min((mesh.vertices.row(r).transpose() - lid.centre).norm(), limit);
       // (all the way, else half: where the skin cannot give that much)
       for (double share : {1.0, 0.5}) {
@@ -1158,6 +1208,127 @@ void meet_rims(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::v
         break;
       }
     }
+  }
+  adopt_closed(lid, mesh, topo, before, x);
+}
+
+// Each rim vertex of x (and its copies) moved straight out from the eye's
+// centre to as far from it as the other rim's polyline at its place
+// (closing_point), where that is farther, until neither rim moves (at most
+// kMatchRounds rounds): where one rim went out and the other not, the rims
+// part by the difference, and meet again.
+void match_rims_outwards(Points& x, const Eyelid& lid, const Topology& topo) {
+  for (int round = 0; round < kMatchRounds; ++round) {
+    bool moved = false;
+    const auto upper = along_axis(x, lid.upper_rim, lid), lower = along_axis(x, lid.lower_rim, lid);
+    for (const auto* rim : {&upper, &lower})
+      for (const auto& [s, v] : *rim) {
+        const int r = topo.representative[v];
+        const Vec3 d = x.row(r).transpose() - lid.centre;
+        const double want = (closing_point(x, rim == &upper ? lower : upper, *rim, s) - lid.centre).norm();
+        if (want > d.norm() * (1 + 1e-9) && d.norm() > 0) x.row(r) = (lid.centre + d * (want / d.norm())).transpose(), moved = true;
+      }
+    if (!moved) break;
+    for (int v = 0; v < topo.vertex_count(); ++v) x.row(v) = x.row(topo.representative[v]);
+  }
+}
+
+// The closed lid pushed straight out from the eye's centre where the
+// eyeball would show through it: along the ray from the centre through
+// each eyeball vertex seen through the opening at rest (no lid skin in
+// front of it), the closed lid's outermost triangle must lie lid_clearance
+// * R beyond the vertex (kCoverSlack short of it will do). The lid corners
+// of a triangle lying nearer go out so far that the crossing goes out by
+// the shortfall, and the rims then as far as each other
+// (match_rims_outwards), for up to kCoverRounds
+// rounds; where that turns triangles over, the skin round them gives
+// (untangle_triangles, as in meet_rims), and a round that still turns more
+// over than before, or leaves the eye open wider than `most_gap` (or than
+// it was), is halved, down to kCoverLeastShare of it, else the pushing
+// stops. Going straight out from the centre keeps every vertex's
+// direction, so a triangle facing away from the eye mostly still does. Only
+// with an eyeball part (a guessed sphere has nothing to show).
+// Why: the lids' limit (lid_limit) holds their vertices off the fitted
+// sphere, but between the vertices a triangle is a chord, and the cornea
+// bulges past the sphere (ICT's to 1.08-1.17 R). On ICT heads decimated to
+// a seventh, the closed lids' chords passed 0.02-0.1 R inside the cornea,
+// and it showed through them. Pushed and then met, a coarse test lid's
+// rims closed to 1.3 % of its IOD; met, pushed and met again, to 0.7 %
+// (build_eyelids; a second push, held to the gap, takes out again what the
+// second meeting draws back in).
+void cover_eyeball(Eyelid& lid, const Mesh& mesh, const Topology& topo, const std::vector<char>& skin,
+                   const std::vector<std::vector<int>>& parts, const HeadFrame& f, const EyelidOptions& o,
+                   double most_gap) {
+  if (lid.vertices.empty() || lid.eyeball_parts.empty()) return;
+  // (not a structured binding: the lambdas below capture it, which C++17 does not allow)
+  const std::pair<std::vector<char>, std::vector<Eigen::Vector3i>> mend = mendable(lid, mesh, topo, skin);
+  const std::vector<char>& movable = mend.first;
+  const std::vector<Eigen::Vector3i>& tris = mend.second;
+  auto constrain = [&](int v, const Vec3& p) { return kept_off_eyeball(lid, mesh, o, v, p - lid.centre); };
+  struct Sample {
+    Vec3 u;       // unit, from the centre
+    double need;  // how far out along u the closed lid must pass
+  };
+  std::vector<Vec3> ahead;  // (the eyeball's vertices in front, as directions from the centre)
+  std::vector<double> far;  // (and their distances)
+  for (int part : lid.eyeball_parts)
+    for (int v : parts[static_cast<size_t>(part)]) {
+      const Vec3 d = mesh.vertices.row(v).transpose() - lid.centre;
+      if (d.dot(f.front) > 0) ahead.push_back(d.normalized()), far.push_back(d.norm());
+    }
+  std::vector<Sample> samples;
+  std::vector<Vec3> directions;
+  const RadialRays at_rest(lid.centre, lid.axis, f.front, mesh.vertices, tris, ahead);
+  for (size_t i = 0; i < ahead.size(); ++i) {
+    if (at_rest.outermost(ahead[i])) continue;  // (behind the lids, or showing through them as modelled)
+    samples.push_back({ahead[i], far[i] + o.lid_clearance * lid.radius});
+    directions.push_back(ahead[i]);
+  }
+  std::vector<char> on_lid(static_cast<size_t>(topo.vertex_count()), 0);
+  for (int v : lid.vertices) on_lid[topo.representative[v]] = 1;
+  auto folds = [&](const Points& at) {
+    return std::count_if(tris.begin(), tris.end(), [&](const Eigen::Vector3i& t) { return faces_back(mesh.vertices, at, t); });
+  };
+  Points x = mesh.vertices;
+  blink(x, lid, 1.0);
+  const Points before = x;
+  const long folded = folds(x);
+  for (int round = 0; round < kCoverRounds; ++round) {
+    std::vector<double> push(static_cast<size_t>(topo.vertex_count()), 0.0);  // by representative
+    const RadialRays closed(lid.centre, lid.axis, f.front, x, tris, directions);
+    bool any = false;
+    for (const Sample& sample : samples) {
+      const std::optional<RadialHit> hit = closed.outermost(sample.u);
+      // (none: between the rims, or beyond where they meet)
+      if (!hit || hit->distance >= sample.need - kCoverSlack * lid.radius) continue;
+      // (the lid's corners go out so far that the crossing goes out by the shortfall)
+      double weight = 0;
+      for (int k = 0; k < 3; ++k) weight += on_lid[topo.representative[tris[hit->triangle][k]]] ? hit->weights[k] : 0.0;
+      if (weight <= 0) continue;
+      const double out = (sample.need - hit->distance) / std::max(weight, kCoverLeast);
+      for (int k = 0; k < 3; ++k) {
+        const int r = topo.representative[tris[hit->triangle][k]];
+        if (on_lid[r]) push[r] = std::max(push[r], out), any = true;
+      }
+    }
+    if (!any) break;
+    const double widest = std::max(most_gap, eyelid_gap(x, lid));
+    bool taken = false;
+    for (double share = 1; share >= kCoverLeastShare && !taken; share *= 0.5) {
+      Points trial = x;
+      for (int v = 0; v < topo.vertex_count(); ++v) {
+        const double out = share * push[topo.representative[v]];
+        const Vec3 d = x.row(v).transpose() - lid.centre;
+        if (out > 0 && d.norm() > 0) trial.row(v) = (lid.centre + d * ((d.norm() + out) / d.norm())).transpose();
+      }
+      match_rims_outwards(trial, lid, topo);
+      if (folds(trial) > folded)  // (the skin round it gives, as meet_rims lets it)
+        untangle_triangles(trial, mesh.vertices, tris, movable, constrain, UntangleOptions{UntangleOptions{}.least_area, o.mend_rounds});
+      if (folds(trial) > folded || eyelid_gap(trial, lid) > widest) continue;
+      x = std::move(trial);
+      taken = true;
+    }
+    if (!taken) break;
   }
   adopt_closed(lid, mesh, topo, before, x);
 }
@@ -1445,7 +1616,12 @@ EyelidRig build_eyelids(const Mesh& mesh, const Topology& topo, const std::vecto
                              l[Landmark::eye_outer_R].position, f, o, most_gap, found_at);
   }
   for (Eyelid* lid : {&rig.left, &rig.right}) {
+    // (the rims meet; go out, and may part a little; meet again, which
+    // draws them a little back in; and go out again, held met)
     meet_rims(*lid, mesh, topo, skin, o, most_gap);
+    cover_eyeball(*lid, mesh, topo, skin, parts, f, o, HUGE_VAL);
+    meet_rims(*lid, mesh, topo, skin, o, most_gap);
+    cover_eyeball(*lid, mesh, topo, skin, parts, f, o, most_gap);
     hold_back(*lid, mesh, topo, skin, f, o);
     widen(*lid, mesh, topo, o);
     mend_path(*lid, mesh, topo, skin, o);

@@ -10,6 +10,7 @@
 
 #include "facerig/eyelids.hpp"
 #include "facerig/face_rig.hpp"
+#include "facerig/radial_rays.hpp"
 #include "facerig/rig_json.hpp"
 #include "facerig/sphere_fit.hpp"
 #include "test_decimated.hpp"
@@ -28,7 +29,7 @@ struct Eye {
   int eyeball_first = 0;
 };
 
-// Lid skin: a sphere of radius 1.25 about the eye's centre with the triangles
+// Lid skin: a sphere of radius `lid_radius` (an icosphere of `lid_levels`) about the eye's centre with the triangles
 // in an almond in front cut out (|x| < 0.8, |y| < 0.35 (1 - (x/0.8)^2) on the
 // unit sphere of directions) unless `closed`; eyeball: radius 1, same centre.
 // With a `notch` (a radius of directions), a small hole is cut beyond the
@@ -36,9 +37,10 @@ struct Eye {
 // `spit` (where it ends, in x), a strip of lid skin juts from the inner
 // corner along the upper rim, a slit above it, as a caruncle can (on a finer
 // sphere, so that the slit and the strip are a few triangles across).
-Eye eye(bool closed = false, double notch = 0, const Eigen::Vector2d& notch_at = {0.86, -0.05}, double spit = -1) {
+Eye eye(bool closed = false, double notch = 0, const Eigen::Vector2d& notch_at = {0.86, -0.05}, double spit = -1,
+        double lid_radius = 1.25, int lid_levels = 4) {
   Eye e;
-  const Mesh shell = icosphere(1.25, spit > -1 ? 5 : 4);
+  const Mesh shell = icosphere(lid_radius, spit > -1 ? 5 : lid_levels);
   std::vector<Vec3> v;
   std::vector<Eigen::Vector3i> t;
   for (Eigen::Index i = 0; i < shell.vertices.rows(); ++i) v.push_back(shell.vertices.row(i).transpose());
@@ -262,6 +264,70 @@ TEST(Eyelids, RimsOfAFewVerticesStillMeet) {
         EXPECT_GE((closed.row(v).transpose() - lid->centre).norm(), lid->radius) << v;
   }
   EXPECT_EQ(turned_over_count(mesh, closed), 0);
+}
+
+TEST(Eyelids, TheGapIsMeasuredBetweenTheRimsVerticesOutToTheSpansEnds) {
+  // Each rim's vertices lie beyond the span the gap is measured over (the
+  // rims' common span less 5 % at each end), the upper rim a chord right
+  // across it a unit above the lower. On ICT decimated to a seventh such
+  // chords from a rim's end at the corner left 2-7 % IOD open, measured as
+  // under 1 % at the vertices alone.
+  Eyelid lid;  // (centre 0, axis -x: s = -x)
+  auto at = [](double s, double y) { return Vec3(-s, y, 1); };
+  Points x(4, 3);
+  x << at(-1, 1).transpose(), at(1, 1).transpose(), at(-0.5, 0).transpose(), at(0.5, 0).transpose();
+  lid.upper_rim = {0, 1};
+  lid.lower_rim = {2, 3};
+  EXPECT_NEAR(eyelid_gap(x, lid), 1.0, 1e-12);
+  x.row(2) = at(-0.5, 1).transpose(), x.row(3) = at(0.5, 1).transpose();
+  EXPECT_NEAR(eyelid_gap(x, lid), 0.0, 1e-12);
+}
+
+// Eyeball vertices seen through the opening at rest (no lid skin in front of
+// them, on the ray from the eye's centre) that the closed lid leaves in
+// front of it, and how many were seen.
+std::pair<int, int> showing_through(const Eye& e, const Eyelid& lid, const Points& closed) {
+  std::vector<Eigen::Vector3i> skin;
+  for (Eigen::Index t = 0; t < e.mesh.triangles.rows(); ++t)
+    if (e.skin[e.mesh.triangles(t, 0)]) skin.push_back(e.mesh.triangles.row(t).transpose());
+  std::vector<Vec3> ahead, directions;
+  for (Eigen::Index v = e.eyeball_first; v < e.mesh.vertices.rows(); ++v) {
+    const Vec3 p = e.mesh.vertices.row(v).transpose() - lid.centre;
+    if (p.dot(e.f.front) > 0) ahead.push_back(p), directions.push_back(p.normalized());
+  }
+  const RadialRays at_rest(lid.centre, lid.axis, e.f.front, e.mesh.vertices, skin, directions),
+      shut(lid.centre, lid.axis, e.f.front, closed, skin, directions);
+  int seen = 0, through = 0;
+  for (const Vec3& p : ahead) {
+    if (at_rest.outermost(p.normalized())) continue;
+    ++seen;
+    const auto hit = shut.outermost(p.normalized());
+    through += hit && hit->distance < p.norm();
+  }
+  return {through, seen};
+}
+
+TEST(Eyelids, AClosedLidOfAFewLargeTrianglesStillCoversTheCornea) {
+  // A coarse lid shell lying close round the eyeball (radius 1.06, its
+  // triangles a third of the radius across), and a cornea bulging 8 % past
+  // the eyeball's sphere in front: the lid's vertices keep off the sphere,
+  // but its triangles are chords, and the cornea showed through the closed
+  // lid between them (as on ICT heads decimated to a seventh).
+  Eye e = eye(false, 0, {0.86, -0.05}, -1, 1.06, 2);
+  for (Eigen::Index v = e.eyeball_first; v < e.mesh.vertices.rows(); ++v) {
+    const Vec3 p = e.mesh.vertices.row(v).transpose();
+    const double z = p.normalized().z();
+    if (z > 0.7) e.mesh.vertices.row(v) = (p * (1 + 0.08 * std::sin(M_PI / 2 * (z - 0.7) / 0.3))).transpose();
+  }
+  const Eyelid lid = build_eyelids(e.mesh, e.topo, e.skin, e.l, e.f).left;
+  ASSERT_FALSE(lid.vertices.empty());
+  Points closed = e.mesh.vertices;
+  blink(closed, lid, 1.0);
+  const auto [through, seen] = showing_through(e, lid, closed);
+  EXPECT_GT(seen, 20);
+  EXPECT_EQ(through, 0);
+  EXPECT_LE(eyelid_gap(closed, lid), 0.01 * 1.9);  // (1 % of the corners' distance, the IOD here)
+  EXPECT_EQ(turned_over_count(e.mesh, closed), 0);
 }
 
 // Triangles near the lid that a full blink turns over.
