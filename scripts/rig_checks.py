@@ -14,8 +14,13 @@ inter-ocular distance (IOD, outer eye corners):
   anger        both inner brows go down and towards the midline
   disgust      the upper lip centre and both nose wings rise
   blink        each eye with an opening closes: largest gap between the lids'
-               rims <= 1 % IOD, and no lid vertex ends inside the eyeball;
-               an eye with a fitted eyeball part but no opening found fails
+               rims <= 1 % IOD, no lid vertex ends inside the eyeball, and
+               no eyeball vertex seen through the opening at rest shows
+               through the closed lid (the lid's skin nearer the eye's
+               centre, along the ray through the vertex, by more than 1 %
+               of the eyeball's radius: its triangles are chords, and a
+               cornea bulges past the sphere); an eye with a fitted eyeball
+               part but no opening found fails
   still        back of the head, ears and neck move < 0.1 % IOD in every preset
   eyes_still   the eyeballs (separate parts with a third or more of their
                vertices inside an eye's fitted eyeball sphere, and half within
@@ -255,14 +260,65 @@ def lid_gaps(h, posed):
     return gaps, inside, notes, lost
 
 
+def outermost_crossings(origin, directions, corners, chunk=64):
+    """For each unit direction, how far out from `origin` the ray along it
+    leaves the triangles (corners: T x 3 x 3) for the last time (Moller and
+    Trumbore), nan where it crosses none."""
+    a = corners[:, 0]
+    e1, e2 = corners[:, 1] - a, corners[:, 2] - a
+    s = origin - a
+    q = np.cross(s, e1)
+    out = np.full(len(directions), np.nan)
+    for k in range(0, len(directions), chunk):
+        d = directions[k:k + chunk, None, :]
+        h = np.cross(d, e2)
+        det = np.einsum("ntj,tj->nt", h, e1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = np.einsum("ntj,tj->nt", h, s) / det
+            v = np.einsum("nj,tj->nt", directions[k:k + chunk], q) / det
+            t = np.einsum("tj,tj->t", e2, q)[None, :] / det
+        hit = (np.abs(det) > 1e-300) & (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)
+        far = np.where(hit, t, -np.inf).max(axis=1)
+        out[k:k + chunk] = np.where(np.isfinite(far), far, np.nan)
+    return out
+
+
+def eyeball_showing(h, posed, side):
+    """How far the eyeball shows through the closed lid at `posed`: the most
+    the skin lies nearer the eye's centre than an eyeball vertex, along the
+    ray through it, over the eyeball's vertices in front that no skin
+    covers at rest (seen through the opening), as a share of the eyeball's
+    radius (0 when none shows through; rays that cross no skin at all pass
+    between the rims, which the gap measures)."""
+    lid = h.rig.eyelid(side)
+    if lid["centre_from"] != "eyeball part" or len(lid["vertices"]) == 0:
+        return 0.0
+    centre, radius = np.asarray(lid["centre"], float), lid["radius"]
+    d = h.rest[eyeball_vertices(h)] - centre
+    d = d[(np.linalg.norm(d, axis=1) < 1.3 * radius) & (d @ h.front > 0)]
+    if len(d) == 0:
+        return 0.0
+    r = np.linalg.norm(d, axis=1)
+    u = d / r[:, None]
+    tris = h.triangles[h.skin[h.triangles].all(axis=1)]
+    tris = tris[(np.linalg.norm(h.rest[tris] - centre, axis=2) < 3 * radius).any(axis=1)]
+    seen = np.isnan(outermost_crossings(centre, u, h.rest[tris]))
+    if not seen.any():
+        return 0.0
+    closed = outermost_crossings(centre, u[seen], posed[tris])
+    return float(np.nanmax(np.append((r[seen] - closed) / radius, 0.0)))
+
+
 def check_blink(h):
-    gaps, inside, notes, lost = lid_gaps(h, h.pose("blink"))
+    posed = h.pose("blink")
+    gaps, inside, notes, lost = lid_gaps(h, posed)
     if not gaps:
         return Result("blink", not lost, None, "; ".join(notes) or "no eyes")
     worst = max(gaps)
-    return Result("blink", worst <= 1.0 and inside == 0 and not lost, worst,
-                  "gap %s %% IOD, %d lid vertices inside the eyeball%s" % (
-                      "/".join("%.2f" % g for g in gaps), inside, ("; " + "; ".join(notes)) if notes else ""))
+    showing = max(eyeball_showing(h, posed, side) for side in "LR")
+    return Result("blink", worst <= 1.0 and inside == 0 and showing <= 0.01 and not lost, worst,
+                  "gap %s %% IOD, %d lid vertices inside the eyeball, the eyeball through the lid by %.3f R%s" % (
+                      "/".join("%.2f" % g for g in gaps), inside, showing, ("; " + "; ".join(notes)) if notes else ""))
 
 
 def far_vertices(h):
