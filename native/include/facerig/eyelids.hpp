@@ -124,6 +124,8 @@ struct EyelidRig {
 // Each lid also gets the holds blink_over uses (hold_vertices, hold) and
 // the turns a blink below 0 opens it wider by (widen_turn), and its way
 // between open and closed is mended where it would fold (path_vertices).
+// Closed, a lid goes out from the pivot where the eyeball part would show
+// through its triangles (chords: a coarse lid let the cornea through).
 // With `finding` (the mesh's vertices smoothed, for a noisy surface:
 // denoise.hpp) the opening is found there and the turns are worked out at
 // the mesh's own vertices: noise of a twentieth of an edge tips single
