@@ -1043,8 +1043,9 @@ Vec3 closing_point(const Points& x, const std::vector<std::pair<double, int>>& r
 // Why the ends: on ICT heads decimated to a seventh a rim has 4-6
 // vertices, and the chord from a rim's end at the corner to its next vertex
 // a third of the eyeball's radius on ran across the opening where no vertex
-// of either rim lay: measured at the vertices alone, 16 of 24 eyes closed
-// to under 1 % IOD, but 2-7 % was left open there, and the eyeball showed.
+// of either rim lay: 13 of the 24 eyes of ICT 7000-7011 at a seventh were
+// open 1.1-7.0 % IOD there (12 of them under 1 % measured at the vertices
+// alone), and the eyeball showed.
 std::vector<RimGap> rim_gaps(const Points& x, const Eyelid& lid) {
   std::vector<RimGap> out;
   if (lid.upper_rim.size() < 2 || lid.lower_rim.size() < 2) return out;

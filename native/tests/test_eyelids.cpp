@@ -270,8 +270,8 @@ TEST(Eyelids, TheGapIsMeasuredBetweenTheRimsVerticesOutToTheSpansEnds) {
   // Each rim's vertices lie beyond the span the gap is measured over (the
   // rims' common span less 5 % at each end), the upper rim a chord right
   // across it a unit above the lower. On ICT decimated to a seventh such
-  // chords from a rim's end at the corner left 2-7 % IOD open, measured as
-  // under 1 % at the vertices alone.
+  // chords from a rim's end at the corner left up to 7 % IOD open, measured
+  // as under 1 % at the vertices alone.
   Eyelid lid;  // (centre 0, axis -x: s = -x)
   auto at = [](double s, double y) { return Vec3(-s, y, 1); };
   Points x(4, 3);
