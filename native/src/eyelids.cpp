@@ -88,8 +88,9 @@ constexpr double kMendClearance = 0.002;
 // at most (each round's push makes other triangles the outermost).
 constexpr int kCoverRounds = 4;
 // It leaves the lid passing up to this share of the eyeball's radius short
-// of where it must (a tenth of lid_clearance: on clean ICT heads every
-// shortfall is under 0.0011 R, and pushing them out took 4 rounds each).
+// of where it must (a tenth of lid_clearance). Looking at every eyeball
+// vertex in front, not only those seen at rest, clean ICT heads fell short
+// by at most 0.0011 R, and pushing that out took all 4 rounds a lid.
 constexpr double kCoverSlack = 0.002;
 // A triangle crossed nearest its corners off the lid (which never move)
 // pushes its lid corners out by at most 1 / kCoverLeast times the shortfall.
