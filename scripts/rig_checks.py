@@ -283,24 +283,24 @@ def outermost_crossings(origin, directions, corners, chunk=64):
     return out
 
 
-def eyeball_showing(h, posed, side):
+def eyeball_showing(h, posed, side, eyes):
     """How far the eyeball shows through the closed lid at `posed`: the most
-    the skin lies nearer the eye's centre than an eyeball vertex, along the
-    ray through it, over the eyeball's vertices in front that no skin
-    covers at rest (seen through the opening), as a share of the eyeball's
-    radius (0 when none shows through; rays that cross no skin at all pass
-    between the rims, which the gap measures)."""
+    the skin lies nearer the eye's centre than an eyeball vertex (`eyes`:
+    eyeball_vertices), along the ray through it, over the eyeball's vertices
+    in front that no skin covers at rest (seen through the opening), as a
+    share of the eyeball's radius (0 when none shows through; rays that
+    cross no skin at all pass between the rims, which the gap measures)."""
     lid = h.rig.eyelid(side)
     if lid["centre_from"] != "eyeball part" or len(lid["vertices"]) == 0:
         return 0.0
     centre, radius = np.asarray(lid["centre"], float), lid["radius"]
-    d = h.rest[eyeball_vertices(h)] - centre
+    d = h.rest[eyes] - centre
     d = d[(np.linalg.norm(d, axis=1) < 1.3 * radius) & (d @ h.front > 0)]
     if len(d) == 0:
         return 0.0
     r = np.linalg.norm(d, axis=1)
     u = d / r[:, None]
-    tris = h.triangles[h.skin[h.triangles].all(axis=1)]
+    tris = h.skin_triangles()[0]
     tris = tris[(np.linalg.norm(h.rest[tris] - centre, axis=2) < 3 * radius).any(axis=1)]
     seen = np.isnan(outermost_crossings(centre, u, h.rest[tris]))
     if not seen.any():
@@ -315,7 +315,8 @@ def check_blink(h):
     if not gaps:
         return Result("blink", not lost, None, "; ".join(notes) or "no eyes")
     worst = max(gaps)
-    showing = max(eyeball_showing(h, posed, side) for side in "LR")
+    eyes = eyeball_vertices(h)
+    showing = max(eyeball_showing(h, posed, side, eyes) for side in "LR")
     return Result("blink", worst <= 1.0 and inside == 0 and showing <= 0.01 and not lost, worst,
                   "gap %s %% IOD, %d lid vertices inside the eyeball, the eyeball through the lid by %.3f R%s" % (
                       "/".join("%.2f" % g for g in gaps), inside, showing, ("; " + "; ".join(notes)) if notes else ""))

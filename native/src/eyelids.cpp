@@ -1267,10 +1267,6 @@ void cover_eyeball(Eyelid& lid, const Mesh& mesh, const Topology& topo, const st
   const std::vector<char>& movable = mend.first;
   const std::vector<Eigen::Vector3i>& tris = mend.second;
   auto constrain = [&](int v, const Vec3& p) { return kept_off_eyeball(lid, mesh, o, v, p - lid.centre); };
-  struct Sample {
-    Vec3 u;       // unit, from the centre
-    double need;  // how far out along u the closed lid must pass
-  };
   std::vector<Vec3> ahead;  // (the eyeball's vertices in front, as directions from the centre)
   std::vector<double> far;  // (and their distances)
   for (int part : lid.eyeball_parts)
@@ -1278,13 +1274,15 @@ void cover_eyeball(Eyelid& lid, const Mesh& mesh, const Topology& topo, const st
       const Vec3 d = mesh.vertices.row(v).transpose() - lid.centre;
       if (d.dot(f.front) > 0) ahead.push_back(d.normalized()), far.push_back(d.norm());
     }
-  std::vector<Sample> samples;
+  // The rays cast at the closed lid: through those seen at rest, each with
+  // how far out along it the closed lid must pass.
   std::vector<Vec3> directions;
+  std::vector<double> need;
   const RadialRays at_rest(lid.centre, lid.axis, f.front, mesh.vertices, tris, ahead);
   for (size_t i = 0; i < ahead.size(); ++i) {
     if (at_rest.outermost(ahead[i])) continue;  // (behind the lids, or showing through them as modelled)
-    samples.push_back({ahead[i], far[i] + o.lid_clearance * lid.radius});
     directions.push_back(ahead[i]);
+    need.push_back(far[i] + o.lid_clearance * lid.radius);
   }
   std::vector<char> on_lid(static_cast<size_t>(topo.vertex_count()), 0);
   for (int v : lid.vertices) on_lid[topo.representative[v]] = 1;
@@ -1299,15 +1297,15 @@ void cover_eyeball(Eyelid& lid, const Mesh& mesh, const Topology& topo, const st
     std::vector<double> push(static_cast<size_t>(topo.vertex_count()), 0.0);  // by representative
     const RadialRays closed(lid.centre, lid.axis, f.front, x, tris, directions);
     bool any = false;
-    for (const Sample& sample : samples) {
-      const std::optional<RadialHit> hit = closed.outermost(sample.u);
+    for (size_t i = 0; i < directions.size(); ++i) {
+      const std::optional<RadialHit> hit = closed.outermost(directions[i]);
       // (none: between the rims, or beyond where they meet)
-      if (!hit || hit->distance >= sample.need - kCoverSlack * lid.radius) continue;
+      if (!hit || hit->distance >= need[i] - kCoverSlack * lid.radius) continue;
       // (the lid's corners go out so far that the crossing goes out by the shortfall)
       double weight = 0;
       for (int k = 0; k < 3; ++k) weight += on_lid[topo.representative[tris[hit->triangle][k]]] ? hit->weights[k] : 0.0;
       if (weight <= 0) continue;
-      const double out = (sample.need - hit->distance) / std::max(weight, kCoverLeast);
+      const double out = (need[i] - hit->distance) / std::max(weight, kCoverLeast);
       for (int k = 0; k < 3; ++k) {
         const int r = topo.representative[tris[hit->triangle][k]];
         if (on_lid[r]) push[r] = std::max(push[r], out), any = true;

@@ -27,14 +27,14 @@ TEST(RadialRays, EveryRayForwardsLeavesASphereAtItsChordsAndTheOuterOfTwo) {
   const RadialRays both(c, Vec3::UnitX(), Vec3::UnitZ(), x, tris, directions);
   int rays = 0;
   for (const Vec3& u : directions) {
-      const auto hit = one.outermost(u), far = both.outermost(u);
-      ASSERT_TRUE(hit && far) << u.transpose();
-      // (a chord of the level-3 sphere lies at least 0.99 of its radius out)
-      EXPECT_LE(hit->distance, 1.0 + 1e-12);
-      EXPECT_GE(hit->distance, 0.99);
-      EXPECT_GT(far->distance, 1.9);
-      EXPECT_GE(far->triangle, static_cast<size_t>(inner.triangles.rows()));
-      ++rays;
+    const auto hit = one.outermost(u), far = both.outermost(u);
+    ASSERT_TRUE(hit && far) << u.transpose();
+    // (a chord of the level-3 sphere lies at least 0.99 of its radius out)
+    EXPECT_LE(hit->distance, 1.0 + 1e-12);
+    EXPECT_GE(hit->distance, 0.99);
+    EXPECT_GT(far->distance, 1.9);
+    EXPECT_GE(far->triangle, static_cast<size_t>(inner.triangles.rows()));
+    ++rays;
   }
   EXPECT_EQ(rays, 361);
 }
