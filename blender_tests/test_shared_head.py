@@ -48,8 +48,11 @@ class SharedHeadTest(unittest.TestCase):
     def test_lips_as_far_forward_as_the_nose(self):
         # ICT 7514's lips stand as far forward as its nose: the frame's front
         # was found 22 degrees down, the nose tip on the lips (54 % IOD off)
-        # and every landmark with it (20 % IOD on average).
-        for obj_path, ref_path in helpers.ict_textured_heads((7514,)):
+        # and every landmark with it (20 % IOD on average). 8210's lower lip
+        # stands further forward than its nose and out of the face a little
+        # more: the nose tip went onto it (46 % IOD off), and its smile and
+        # disgust moved nothing.
+        for obj_path, ref_path in helpers.ict_textured_heads((7514, 8210)):
             head = helpers.import_obj(obj_path)
             found = helpers.world_landmarks(api.detect_landmarks(head), head)
             errors = helpers.landmark_errors(found, helpers.reference_points(ref_path),

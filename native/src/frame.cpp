@@ -19,6 +19,10 @@ constexpr double kPeakShare = 0.5;
 // Tips of protrusion peaks this far apart (x the samples' rms radius) are
 // different features, not one nose seen two ways.
 constexpr double kOtherFeature = 0.15;
+// Another feature standing out by this share of the best peak's score, seen
+// within this angle (radians) of its direction, rivals it for the nose
+// (highest_rival). Lips and nose are seen about 30 degrees apart.
+constexpr double kRivalShare = 0.75, kRivalTurn = M_PI / 4;
 // A tip this near an open edge (x rms: at least an edge's length, as a
 // sample's nearest rim vertex can be, but no more than the most) lies on a
 // rim; a nose tip is a centimetre (0.1) or more from the nostrils' and eyes'
@@ -152,6 +156,24 @@ double up_vote(const std::vector<Vec3>& pts, const Vec3& tip, const Vec3& up, co
               width_at(pts, tip, up, left, -0.5 * rms, 0.05 * rms, behind)) / rms;
   const double prior = std::max(up.y(), up.z()) > 0.8 ? 1 : (std::min(up.y(), up.z()) < -0.8 ? -1 : 0);
   return shape + 0.02 * prior;
+}
+
+// Of the peak and its rivals (other features, seen within kRivalTurn of
+// its direction, standing out by at least kRivalShare of it), the one
+// highest up: with lips or a chin nearly as prominent as the nose, the nose
+// is the one above. ICT 8210's lower lip stood out more than its nose
+// (0.099 against 0.095 of rms) and took the tip. Up is the given one, else
+// the mirror plane's across the peak's direction, the way up_vote says.
+const Peak& highest_rival(const std::vector<Peak>& peaks, const Peak& peak, const std::vector<Vec3>& pts,
+                          const Vec3* up_hint, const Vec3& plane_normal, double rms) {
+  Vec3 up = up_hint ? *up_hint : plane_normal.cross(peak.d).normalized();
+  if (!up_hint && up_vote(pts, peak.p.tip, up, peak.d.cross(up), rms) < 0) up = -up;
+  const Peak* highest = &peak;
+  for (const Peak& p : peaks)
+    if ((p.p.tip - peak.p.tip).norm() > kOtherFeature * rms && p.p.score >= kRivalShare * peak.p.score &&
+        p.d.dot(peak.d) >= std::cos(kRivalTurn) && up.dot(p.p.tip) > up.dot(highest->p.tip))
+      highest = &p;
+  return *highest;
 }
 
 // Area-weighted mean normal of the skin triangles within radius of c: the
@@ -310,6 +332,7 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
       const Peak* chosen = &peaks.front();
       for (const Peak& p : peaks)
         if (p.p.score > chosen->p.score && (p.p.tip - peaks.front().p.tip).norm() > kOtherFeature * rms) chosen = &p;
+      chosen = &highest_rival(peaks, *chosen, pts, options.up_hint ? &f.up : nullptr, plane.normal, rms);
       best = chosen->p;
       f.front = chosen->d;
     }
