@@ -80,21 +80,22 @@ def sample_labels():
 _ict_dir = None
 
 
-def ict_textured_heads(seeds):
-    """[(obj, reference)] of ICT heads with painted textures, written by
-    ../shared/tools/ict_sample.py --texture once per run; skips the calling
-    test when ../shared is absent."""
+def ict_textured_heads(seeds, texture=True):
+    """[(obj, reference)] of ICT heads with painted textures (with texture
+    False, with none: shape alone), written by ../shared/tools/ict_sample.py
+    once per run; skips the calling test when ../shared is absent."""
     global _ict_dir
     tool = shared_path("tools", "ict_sample.py")
     if _ict_dir is None:
         _ict_dir = tempfile.mkdtemp(prefix="facerig_ict_")
         atexit.register(shutil.rmtree, _ict_dir, True)
+    out = os.path.join(_ict_dir, "textured" if texture else "plain")
     heads = []
     for seed in seeds:
-        obj = os.path.join(_ict_dir, "ict_%d_0.obj" % seed)
+        obj = os.path.join(out, "ict_%d_0.obj" % seed)
         if not os.path.isfile(obj):
-            subprocess.run([SYSTEM_PYTHON, tool, _ict_dir, "--seed", str(seed), "--texture"], check=True,
-                           stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
+            subprocess.run([SYSTEM_PYTHON, tool, out, "--seed", str(seed)] + (["--texture"] if texture else []),
+                           check=True, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
         heads.append((obj, obj[:-4] + ".landmarks.json"))
     return heads
 

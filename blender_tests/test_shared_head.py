@@ -10,6 +10,7 @@ from facerig import api
 NOSE_TOLERANCE = 0.03
 POINT_TOLERANCE = 0.30   # a loose tripwire for a real scan
 EAR_TOLERANCE = 0.12     # the product's bar for every point
+MOUTH_CORNERS = ("mouth_corner_L", "mouth_corner_R")
 
 
 class SharedHeadTest(unittest.TestCase):
@@ -31,19 +32,28 @@ class SharedHeadTest(unittest.TestCase):
                    for n, e in errors.items() if e is None or e > POINT_TOLERANCE}
         self.assertEqual(too_far, {})
 
+    def detected_errors(self, obj_path, ref_path, names):
+        """The named landmarks' errors (/ IOD) as detected on the head at
+        obj_path in a fresh scene, printed."""
+        helpers.fresh_scene()
+        head = helpers.import_obj(obj_path)
+        found = helpers.world_landmarks(api.detect_landmarks(head), head)
+        errors = helpers.landmark_errors(found, helpers.reference_points(ref_path), names)
+        helpers.print_errors(obj_path, errors)
+        return errors
+
+    def assert_all_within(self, obj_path, errors, tolerance):
+        for name, e in errors.items():
+            self.assertIsNotNone(e, "%s %s" % (obj_path, name))
+            self.assertLess(e, tolerance, "%s %s" % (obj_path, name))
+
     def test_ear_roots_of_large_ears(self):
         # ICT 1002's and 1018's skulls bulge behind their large ears enough to
         # join the ear's patch above the helix; the root, at the ear's
         # mid-height, was found 12-18 % IOD too high.
         for obj_path, ref_path in helpers.ict_textured_heads((1002, 1018)):
-            helpers.fresh_scene()
-            head = helpers.import_obj(obj_path)
-            found = helpers.world_landmarks(api.detect_landmarks(head), head)
-            errors = helpers.landmark_errors(found, helpers.reference_points(ref_path), ("ear_root_L", "ear_root_R"))
-            helpers.print_errors(obj_path, errors)
-            for name, e in errors.items():
-                self.assertIsNotNone(e, name)
-                self.assertLess(e, EAR_TOLERANCE, "%s %s" % (obj_path, name))
+            errors = self.detected_errors(obj_path, ref_path, ("ear_root_L", "ear_root_R"))
+            self.assert_all_within(obj_path, errors, EAR_TOLERANCE)
 
     def test_lips_as_far_forward_as_the_nose(self):
         # ICT 7514's lips stand as far forward as its nose: the frame's front
@@ -51,32 +61,29 @@ class SharedHeadTest(unittest.TestCase):
         # and every landmark with it (20 % IOD on average). 8210's lower lip
         # stands further forward than its nose and out of the face a little
         # more: the nose tip went onto it (46 % IOD off), and its smile and
-        # disgust moved nothing.
-        for obj_path, ref_path in helpers.ict_textured_heads((7514, 8210)):
-            head = helpers.import_obj(obj_path)
-            found = helpers.world_landmarks(api.detect_landmarks(head), head)
-            errors = helpers.landmark_errors(found, helpers.reference_points(ref_path),
-                                             ("nose_tip", "eye_outer_L", "eye_outer_R", "mouth_corner_L",
-                                              "mouth_corner_R"))
-            helpers.print_errors(obj_path, errors)
-            self.assertLess(errors["nose_tip"], NOSE_TOLERANCE)
-            for name, e in errors.items():
-                self.assertIsNotNone(e, name)
-                self.assertLess(e, EAR_TOLERANCE, name)
+        # disgust moved nothing. 10139's, seen from 30 degrees below, stands
+        # out more than its nose seen from the front (60 % IOD off).
+        for obj_path, ref_path in helpers.ict_textured_heads((7514, 8210, 10139)):
+            errors = self.detected_errors(obj_path, ref_path, ("nose_tip", "eye_outer_L", "eye_outer_R",
+                                                               "mouth_corner_L", "mouth_corner_R"))
+            self.assertLess(errors["nose_tip"], NOSE_TOLERANCE, obj_path)
+            self.assert_all_within(obj_path, errors, EAR_TOLERANCE)
 
     def test_mouth_line_in_pieces(self):
         # ICT 7607's mouth line folds in pieces along one line; the piece
         # that crosses the midline alone put the left corner 12.5 % IOD
         # inwards (and the lower lip centre 16.7 % off with it).
         for obj_path, ref_path in helpers.ict_textured_heads((7607,)):
-            head = helpers.import_obj(obj_path)
-            found = helpers.world_landmarks(api.detect_landmarks(head), head)
-            errors = helpers.landmark_errors(found, helpers.reference_points(ref_path),
-                                             ("mouth_corner_L", "mouth_corner_R"))
-            helpers.print_errors(obj_path, errors)
-            for name, e in errors.items():
-                self.assertIsNotNone(e, name)
-                self.assertLess(e, 0.08, name)
+            self.assert_all_within(obj_path, self.detected_errors(obj_path, ref_path, MOUTH_CORNERS), 0.08)
+
+    def test_mouth_line_in_halves_by_shape_alone(self):
+        # Untextured, ICT 10170's and 10191's mouth lines come in two halves,
+        # and the upper lip's rim, which crosses the midline, took a corner
+        # 24-27 % IOD in and up (the lips' colour mends it where there is a
+        # texture).
+        for obj_path, ref_path in helpers.ict_textured_heads((10170, 10191), texture=False):
+            errors = self.detected_errors(obj_path, ref_path, MOUTH_CORNERS)
+            self.assert_all_within(obj_path, errors, EAR_TOLERANCE)
 
     def test_noisy_head_is_searched_smoothed(self):
         # Noise of a fifth of ICT's median edge made the dense skin round the

@@ -19,10 +19,10 @@ constexpr double kPeakShare = 0.5;
 // Tips of protrusion peaks this far apart (x the samples' rms radius) are
 // different features, not one nose seen two ways.
 constexpr double kOtherFeature = 0.15;
-// Another feature standing out by this share of the best peak's score, seen
-// within this angle (radians) of its direction, rivals it for the nose
-// (highest_rival). Lips and nose are seen about 30 degrees apart.
-constexpr double kRivalShare = 0.75, kRivalTurn = M_PI / 4;
+// Another feature's peak seen within this angle (radians) of the best
+// one's direction rivals it for the nose (highest_rival). Lips and nose
+// are seen 25-30 degrees apart.
+constexpr double kRivalTurn = M_PI / 4;
 // A tip this near an open edge (x rms: at least an edge's length, as a
 // sample's nearest rim vertex can be, but no more than the most) lies on a
 // rim; a nose tip is a centimetre (0.1) or more from the nostrils' and eyes'
@@ -92,7 +92,8 @@ Protrusion protrusion(const Surroundings& around, const Vec3& d, double rms) {
 }
 
 // The directions in the plane of a and b along which something stands out
-// most: each a local best of protrusion every 10 degrees, then refined every
+// most: each a local best of protrusion every 10 degrees (among the
+// directions that see the same feature), then refined every
 // 2.5 degrees around it; ordered by their score at 10 degrees, the best
 // first. Only peaks within kPeakShare of the best at 10 degrees are kept
 // (2.5 degrees gain a tenth or two at most).
@@ -108,12 +109,17 @@ std::vector<Peak> protrusion_peaks(const Surroundings& around, const Vec3& a, co
   for (int k = 0; k < kCoarse; ++k) coarse.push_back(protrusion(around, along(2 * M_PI * k / kCoarse), rms));
   double top = 0;
   for (const Protrusion& p : coarse) top = std::max(top, p.score);
+  // A neighbour whose tip is another feature does not compete: a nose
+  // seen from 10 degrees over a lip as far forward as it scores less than
+  // the lip seen from the front, and yet it is the nose's best.
+  auto beats = [&](int k, int other, bool tie) {
+    const Protrusion &p = coarse[static_cast<size_t>(k)], &q = coarse[static_cast<size_t>((other + kCoarse) % kCoarse)];
+    return (q.tip - p.tip).norm() > kOtherFeature * rms || (tie ? p.score >= q.score : p.score > q.score);
+  };
   std::vector<Peak> peaks;
   for (int k = 0; k < kCoarse; ++k) {
     const double score = coarse[static_cast<size_t>(k)].score;
-    if (score <= 0 || score < kPeakShare * top || score < coarse[static_cast<size_t>((k + kCoarse - 1) % kCoarse)].score ||
-        score <= coarse[static_cast<size_t>((k + 1) % kCoarse)].score)
-      continue;
+    if (score <= 0 || score < kPeakShare * top || !beats(k, k - 1, true) || !beats(k, k + 1, false)) continue;
     Peak peak{along(2 * M_PI * k / kCoarse), coarse[static_cast<size_t>(k)], score};
     for (int j = -3; j <= 3; ++j) {
       const Vec3 d = along(2 * M_PI * k / kCoarse + j * M_PI / 72);
@@ -158,20 +164,21 @@ double up_vote(const std::vector<Vec3>& pts, const Vec3& tip, const Vec3& up, co
   return shape + 0.02 * prior;
 }
 
-// Of the peak and its rivals (other features, seen within kRivalTurn of
-// its direction, standing out by at least kRivalShare of it), the one
-// highest up: with lips or a chin nearly as prominent as the nose, the nose
-// is the one above. ICT 8210's lower lip stood out more than its nose
-// (0.099 against 0.095 of rms) and took the tip. Up is the given one, else
-// the mirror plane's across the peak's direction, the way up_vote says.
+// Of the peak and its rivals (the other features' peaks seen within
+// kRivalTurn of its direction), the one highest up: where lips or a chin
+// stand out as much as the nose, or more, the nose is the one above. ICT
+// 8210's lower lip stood out more than its nose (0.099 against 0.095 of
+// rms), 10139's seen from 30 degrees below (0.125 against 0.090), and took
+// the tip. Up is the given one, else the mirror plane's across the peak's
+// direction, the way up_vote says.
 const Peak& highest_rival(const std::vector<Peak>& peaks, const Peak& peak, const std::vector<Vec3>& pts,
                           const Vec3* up_hint, const Vec3& plane_normal, double rms) {
   Vec3 up = up_hint ? *up_hint : plane_normal.cross(peak.d).normalized();
   if (!up_hint && up_vote(pts, peak.p.tip, up, peak.d.cross(up), rms) < 0) up = -up;
   const Peak* highest = &peak;
   for (const Peak& p : peaks)
-    if ((p.p.tip - peak.p.tip).norm() > kOtherFeature * rms && p.p.score >= kRivalShare * peak.p.score &&
-        p.d.dot(peak.d) >= std::cos(kRivalTurn) && up.dot(p.p.tip) > up.dot(highest->p.tip))
+    if ((p.p.tip - peak.p.tip).norm() > kOtherFeature * rms && p.d.dot(peak.d) >= std::cos(kRivalTurn) &&
+        up.dot(p.p.tip) > up.dot(highest->p.tip))
       highest = &p;
   return *highest;
 }

@@ -10,6 +10,9 @@
 
 namespace facerig {
 
+// A first line narrower than this share of the widest is not the mouth.
+constexpr double kMuchNarrower = 2.0 / 3.0;
+
 void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
   const auto& o = ctx.options;
   const FeatureSearch s = search_front(ctx, 0.0, o.mouth_seed_y, o.mouth_radius, o.candidate_quantile);
@@ -25,9 +28,9 @@ void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
   struct Extent {
     double lo = 1e300, hi = -1e300, bottom = 1e300, top = -1e300, inner = 1e300;
   };
-  auto extent = [&](const Cluster& c) {
+  auto extent = [&](const std::vector<int>& members) {
     Extent e;
-    for (int v : c.members) {
+    for (int v : members) {
       const Vec3 l = ctx.local(v);
       e.lo = std::min(e.lo, l.x()), e.hi = std::max(e.hi, l.x());
       e.bottom = std::min(e.bottom, l.y()), e.top = std::max(e.top, l.y());
@@ -36,24 +39,42 @@ void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
     return e;
   };
   std::vector<Extent> extents;
-  for (const Cluster& c : s.clusters) extents.push_back(extent(c));
+  for (const Cluster& c : s.clusters) extents.push_back(extent(c.members));
+  // The lines that qualify, their clusters largest first. The first is the
+  // mouth unless another is much wider: the fold under the nose and the
+  // upper lip's rim cross the midline too, and on ICT 9000_47 and 10191,
+  // whose mouth lines came in halves, they took the corners 24-30 % IOD in
+  // and up. (Taking the widest always moved corners that were right by 1-3
+  // % IOD, textured 7607's by 3: a line gathered along the mouth's can
+  // reach past its corners.)
   std::optional<double> gap;  // (only where the halves are looked for)
-  std::vector<int> mouth;
-  for (size_t i = 0; i < s.clusters.size() && mouth.empty(); ++i) {
+  std::vector<std::vector<int>> lines;
+  for (size_t i = 0; i < s.clusters.size(); ++i) {
     const Extent& a = extents[i];
     if (a.inner < 0.03 * ctx.unit()) {
-      mouth = slit_from(ctx, s.region, s.clusters, i);
-      break;
+      lines.push_back(slit_from(ctx, s.region, s.clusters, i));
+      continue;
     }
-    for (size_t j = i + 1; j < s.clusters.size() && mouth.empty(); ++j) {
+    for (size_t j = i + 1; j < s.clusters.size(); ++j) {
       const Extent& b = extents[j];
       const bool halves = (a.hi < 0) != (b.hi < 0) && a.lo * a.hi > 0 && b.lo * b.hi > 0;
       if (!halves || a.bottom > b.top || b.bottom > a.top) continue;
       if (!gap) gap = slit_gap(ctx, s.region);
       if (a.inner + b.inner > *gap) continue;
-      mouth = s.clusters[i].members;
-      mouth.insert(mouth.end(), s.clusters[j].members.begin(), s.clusters[j].members.end());
+      lines.push_back(s.clusters[i].members);
+      lines.back().insert(lines.back().end(), s.clusters[j].members.begin(), s.clusters[j].members.end());
     }
+  }
+  std::vector<int> mouth;
+  if (!lines.empty()) {
+    auto width = [&](const std::vector<int>& line) {
+      const Extent e = extent(line);
+      return e.hi - e.lo;
+    };
+    size_t widest = 0;
+    for (size_t k = 1; k < lines.size(); ++k)
+      if (width(lines[k]) > width(lines[widest])) widest = k;
+    mouth = std::move(lines[width(lines[0]) < kMuchNarrower * width(lines[widest]) ? widest : 0]);
   }
   if (mouth.empty()) {
     out[Landmark::mouth_corner_L] = out[Landmark::mouth_corner_R] = missing("no mouth line found below the nose");
