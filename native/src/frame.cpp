@@ -165,16 +165,12 @@ double up_vote(const std::vector<Vec3>& pts, const Vec3& tip, const Vec3& up, co
 }
 
 // Of the peak and its rivals (the other features' peaks seen within
-// kRivalTurn of its direction), the one highest up: where lips or a chin
-// stand out as much as the nose, or more, the nose is the one above. ICT
-// 8210's lower lip stood out more than its nose (0.099 against 0.095 of
-// rms), 10139's seen from 30 degrees below (0.125 against 0.090), and took
-// the tip. Up is the given one, else the mirror plane's across the peak's
-// direction, the way up_vote says.
-const Peak& highest_rival(const std::vector<Peak>& peaks, const Peak& peak, const std::vector<Vec3>& pts,
-                          const Vec3* up_hint, const Vec3& plane_normal, double rms) {
-  Vec3 up = up_hint ? *up_hint : plane_normal.cross(peak.d).normalized();
-  if (!up_hint && up_vote(pts, peak.p.tip, up, peak.d.cross(up), rms) < 0) up = -up;
+// kRivalTurn of its direction), the one highest along up (the frame's, as
+// seen from the peak): where lips or a chin stand out as much as the nose,
+// or more, the nose is the one above. ICT 8210's lower lip stood out more
+// than its nose (0.099 against 0.095 of rms), 10139's seen from 30 degrees
+// below (0.125 against 0.090), and took the tip.
+const Peak& highest_rival(const std::vector<Peak>& peaks, const Peak& peak, const Vec3& up, double rms) {
   const Peak* highest = &peak;
   for (const Peak& p : peaks)
     if ((p.p.tip - peak.p.tip).norm() > kOtherFeature * rms && p.d.dot(peak.d) >= std::cos(kRivalTurn) &&
@@ -298,6 +294,14 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
   // or lip that is nearly as far forward never wins.
   Vec3 near_nose = plane.point;
   double nose_reach = 0;
+  // Up: the mirror plane's direction across the front, the way up_vote says.
+  auto detect_up = [&] {
+    Vec3 up = plane.normal.cross(f.front).normalized();
+    const Vec3 tip = row(mesh, most_forward(mesh, all, f.front, near_nose, nose_reach));
+    if (up_vote(pts, tip, up, f.front.cross(up), rms) < 0) up = -up;
+    f.up = up;
+    f.up_from = "detected";
+  };
   if (options.up_hint) {
     f.up = options.up_hint->normalized();
     f.up_from = "hint";
@@ -334,37 +338,34 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     const double rim_reach = std::clamp(steps.empty() ? 0.0 : median(steps), kRimReach * rms, kMostRimReach * rms);
     const SpatialGrid rim(open_edge, rim_reach);
     const std::vector<Peak> peaks = protrusion_peaks({midline, near_tip, rim, rim_reach}, a, b, rms);
-    Protrusion best;
-    if (!peaks.empty()) {
-      const Peak* chosen = &peaks.front();
-      for (const Peak& p : peaks)
-        if (p.p.score > chosen->p.score && (p.p.tip - peaks.front().p.tip).norm() > kOtherFeature * rms) chosen = &p;
-      chosen = &highest_rival(peaks, *chosen, pts, options.up_hint ? &f.up : nullptr, plane.normal, rms);
-      best = chosen->p;
-      f.front = chosen->d;
-    }
-    f.nose_prominence = best.score / rms;
+    const Peak* chosen = peaks.empty() ? nullptr : &peaks.front();
+    for (const Peak& p : peaks)
+      if (p.p.score > chosen->p.score && (p.p.tip - peaks.front().p.tip).norm() > kOtherFeature * rms) chosen = &p;
     // A real nose stands out by 0.1-0.2 of the head's radius; a ball or a
     // smooth blob by a few hundredths at most.
-    if (f.nose_prominence < kMinNoseProminence)
+    if (!chosen || chosen->p.score / rms < kMinNoseProminence)
       throw InputError("no nose found: the mesh does not look like a face");
-    near_nose = best.tip;
-    nose_reach = 0.15 * rms;
-    Vec3 look = mean_normal(mesh, topo, skin, best.tip, 0.5 * rms);
-    look -= look.dot(axis) * axis;
-    // A mesh wound inside out (normals inwards) shows the same face: its
-    // mean normal is taken along the way the nose points.
-    if (look.dot(f.front) < 0) look = -look;
-    if (look.norm() > 0 && look.normalized().dot(f.front) > 0.5) f.front = look.normalized();
+    // The front seen from a peak: its direction, then the mean normal of
+    // the face round its tip; and up.
+    auto aim_at = [&](const Peak& peak) {
+      f.front = peak.d;
+      near_nose = peak.p.tip;
+      nose_reach = 0.15 * rms;
+      Vec3 look = mean_normal(mesh, topo, skin, peak.p.tip, 0.5 * rms);
+      look -= look.dot(axis) * axis;
+      // A mesh wound inside out (normals inwards) shows the same face: its
+      // mean normal is taken along the way the nose points.
+      if (look.dot(f.front) < 0) look = -look;
+      if (look.norm() > 0 && look.normalized().dot(f.front) > 0.5) f.front = look.normalized();
+      if (!options.up_hint) detect_up();
+    };
+    aim_at(*chosen);
+    const Peak& nose = highest_rival(peaks, *chosen, f.up, rms);
+    if (&nose != chosen) aim_at(nose);
+    f.nose_prominence = nose.p.score / rms;
     f.front_from = "detected";
   }
-  if (!options.up_hint) {
-    Vec3 up = plane.normal.cross(f.front).normalized();
-    const Vec3 tip = row(mesh, most_forward(mesh, all, f.front, near_nose, nose_reach));
-    if (up_vote(pts, tip, up, f.front.cross(up), rms) < 0) up = -up;
-    f.up = up;
-    f.up_from = "detected";
-  }
+  if (!options.up_hint && options.front_hint) detect_up();
   // Orthonormalise, keeping up (given, or the better-determined axis).
   f.front = (f.front - f.front.dot(f.up) * f.up).normalized();
   f.left = f.up.cross(f.front);
