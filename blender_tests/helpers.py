@@ -80,10 +80,10 @@ def sample_labels():
 _ict_dir = None
 
 
-def ict_textured_heads(seeds, texture=True):
-    """[(obj, reference)] of ICT heads with painted textures (with texture
-    False, with none: shape alone), written by ../shared/tools/ict_sample.py
-    once per run; skips the calling test when ../shared is absent."""
+def ict_heads(seeds, texture=True):
+    """[(obj, reference)] of ICT heads, with painted textures unless texture
+    is False (shape alone), written by ../shared/tools/ict_sample.py once per
+    run; skips the calling test when ../shared is absent."""
     global _ict_dir
     tool = shared_path("tools", "ict_sample.py")
     if _ict_dir is None:

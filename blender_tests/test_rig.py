@@ -134,7 +134,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # gaps of 1-14 % IOD). 7000 and 7002 folded 1-2 triangles below the
         # lower lid in disgust with a blink until the holds were evened out
         # for the expressions.
-        for obj, _ in helpers.ict_textured_heads((7000, 7002, 7003, 7008)):
+        for obj, _ in helpers.ict_heads((7000, 7002, 7003, 7008)):
             check_head(self, obj)
 
     def test_identities_that_broke_session_12s_rig_pass(self):
@@ -147,7 +147,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # 7514 also folded a triangle in viseme U (orbicularis oris with the
         # jaw at 4 degrees) until the muscles were unfolded with the jaw
         # turning their skin after them.
-        for obj, _ in helpers.ict_textured_heads((7306, 7408, 7503, 7514, 7614)):
+        for obj, _ in helpers.ict_heads((7306, 7408, 7503, 7514, 7614)):
             check_head(self, obj)
 
     def test_identities_that_broke_session_13s_rig_pass(self):
@@ -155,7 +155,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # lower rim (open 5.3 % IOD); 7806: a sliver inside the mouth corner
         # turned over whenever the jaw opened; 7409: the upper lip's centre
         # rose 0.4 % IOD in disgust, at the edge of the levators' reach.
-        for obj, _ in helpers.ict_textured_heads((7409, 7721, 7806)):
+        for obj, _ in helpers.ict_heads((7409, 7721, 7806)):
             check_head(self, obj)
 
     def test_identities_that_broke_session_14s_rig_pass(self):
@@ -163,7 +163,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # levators pulling it up from both sides (each muscle is now unfolded
         # with its mirror partner where their fields meet); 7810: easing
         # those once folded its left levator's pair by the nose wing.
-        for obj, _ in helpers.ict_textured_heads((7709, 7810)):
+        for obj, _ in helpers.ict_heads((7709, 7810)):
             check_head(self, obj)
 
     def test_identities_whose_mouth_slivers_folded_as_the_jaw_opened_pass(self):
@@ -173,14 +173,14 @@ class SharedHeadsRigTest(unittest.TestCase):
         # rounds (22 needed, 20 given). 7208: one inside the mouth corner
         # turned over at 4-5 degrees only (fear, visemes), which the jaw's
         # unfolding did not look at (8.3 degrees and up).
-        for obj, _ in helpers.ict_textured_heads((7208, 7216)):
+        for obj, _ in helpers.ict_heads((7208, 7216)):
             check_head(self, obj)
 
     def test_an_identity_whose_squint_folded_with_its_partial_blink_passes(self):
         # 7602's eyeSquintRight (orbicularis oculi with a fifth of a blink)
         # turned 2 triangles by the eye over that neither turns alone, until
         # the muscles were unfolded with the lids blinking after them.
-        for obj, _ in helpers.ict_textured_heads((7602,)):
+        for obj, _ in helpers.ict_heads((7602,)):
             check_head(self, obj)
 
     def test_an_identity_whose_arkit_mouth_shapes_folded_passes(self):
@@ -189,7 +189,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # alone; built for the ARKit shapes too, mouthFrownRight (the
         # depressor alone) folded 10, eased for the stretch and never tested
         # alone again. Each muscle alone is tested again once eased.
-        for obj, _ in helpers.ict_textured_heads((7423,)):
+        for obj, _ in helpers.ict_heads((7423,)):
             check_head(self, obj)
 
     def test_identities_whose_inner_corners_folded_pass(self):
@@ -198,7 +198,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # it may open the eye a little now, and the rims meet again after.
         # 7320 folded one at the outer corner until the corners were closed
         # too where the closed lid still folds.
-        for obj, _ in helpers.ict_textured_heads((7301, 7320, 7822)):
+        for obj, _ in helpers.ict_heads((7301, 7320, 7822)):
             check_head(self, obj)
 
     def test_noisy_identities_close_their_eyes(self):
@@ -206,7 +206,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # single triangles across the lines between lid, eyeball and socket
         # lining, and the rims ran round the holes: 7001 stayed open 2.7 %
         # IOD and 7008 4.0 % before the openings were found on a smoothed copy.
-        for obj, _ in helpers.ict_textured_heads((7001, 7008)):
+        for obj, _ in helpers.ict_heads((7001, 7008)):
             check_head(self, obj, jitter=3e-4, seed=1)
 
     def test_decimated_identities_pass(self):
@@ -214,7 +214,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # triangles across the cheeks. The zygomatic major with the zygomatic
         # minor folded 1-2 of those in a smile before each expression's
         # muscles were unfolded together.
-        for obj, _ in helpers.ict_textured_heads((7000, 7004)):
+        for obj, _ in helpers.ict_heads((7000, 7004)):
             check_head(self, helpers.decimated(obj, 0.35))
 
     def test_coarser_decimated_identities_close_their_eyes(self):
@@ -223,7 +223,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # meet on, or ran up to a blunt corner that stays: 7004's left eye
         # closed to 2.6 % IOD and 7009's to 2.6 % before the rim vertices
         # went onto the other rim's edges.
-        for (obj, _), ratio in zip(helpers.ict_textured_heads((7004, 7009)), (0.25, 0.15)):
+        for (obj, _), ratio in zip(helpers.ict_heads((7004, 7009)), (0.25, 0.15)):
             check_head(self, helpers.decimated(obj, ratio))
 
     def test_an_identity_whose_eye_was_found_as_one_point_is_rigged(self):
@@ -233,7 +233,7 @@ class SharedHeadsRigTest(unittest.TestCase):
         # eye's mirrored. Its upper lip's centre is found just past the
         # mouth's slit at this coarseness, and stayed in disgust until the
         # lip muscles' pull faded out past the slit instead of stopping there.
-        (obj, _), = helpers.ict_textured_heads((7006,))
+        (obj, _), = helpers.ict_heads((7006,))
         head = rig_checks.Head(helpers.decimated(obj, 0.143), arkit=True)
         self.assertTrue(any("mirrored from the right eye" in n for n in head.rig.notes), head.rig.notes)
         for r in rig_checks.run_checks(head, False, True, True):

@@ -51,7 +51,7 @@ class SharedHeadTest(unittest.TestCase):
         # ICT 1002's and 1018's skulls bulge behind their large ears enough to
         # join the ear's patch above the helix; the root, at the ear's
         # mid-height, was found 12-18 % IOD too high.
-        for obj_path, ref_path in helpers.ict_textured_heads((1002, 1018)):
+        for obj_path, ref_path in helpers.ict_heads((1002, 1018)):
             errors = self.detected_errors(obj_path, ref_path, ("ear_root_L", "ear_root_R"))
             self.assert_all_within(obj_path, errors, EAR_TOLERANCE)
 
@@ -63,7 +63,7 @@ class SharedHeadTest(unittest.TestCase):
         # more: the nose tip went onto it (46 % IOD off), and its smile and
         # disgust moved nothing. 10139's, seen from 30 degrees below, stands
         # out more than its nose seen from the front (60 % IOD off).
-        for obj_path, ref_path in helpers.ict_textured_heads((7514, 8210, 10139)):
+        for obj_path, ref_path in helpers.ict_heads((7514, 8210, 10139)):
             errors = self.detected_errors(obj_path, ref_path, ("nose_tip", "eye_outer_L", "eye_outer_R",
                                                                "mouth_corner_L", "mouth_corner_R"))
             self.assertLess(errors["nose_tip"], NOSE_TOLERANCE, obj_path)
@@ -73,7 +73,7 @@ class SharedHeadTest(unittest.TestCase):
         # ICT 7607's mouth line folds in pieces along one line; the piece
         # that crosses the midline alone put the left corner 12.5 % IOD
         # inwards (and the lower lip centre 16.7 % off with it).
-        for obj_path, ref_path in helpers.ict_textured_heads((7607,)):
+        for obj_path, ref_path in helpers.ict_heads((7607,)):
             self.assert_all_within(obj_path, self.detected_errors(obj_path, ref_path, MOUTH_CORNERS), 0.08)
 
     def test_mouth_line_in_halves_by_shape_alone(self):
@@ -81,7 +81,7 @@ class SharedHeadTest(unittest.TestCase):
         # and the upper lip's rim, which crosses the midline, took a corner
         # 24-27 % IOD in and up (the lips' colour mends it where there is a
         # texture).
-        for obj_path, ref_path in helpers.ict_textured_heads((10170, 10191), texture=False):
+        for obj_path, ref_path in helpers.ict_heads((10170, 10191), texture=False):
             errors = self.detected_errors(obj_path, ref_path, MOUTH_CORNERS)
             self.assert_all_within(obj_path, errors, EAR_TOLERANCE)
 
@@ -89,7 +89,7 @@ class SharedHeadTest(unittest.TestCase):
         # Noise of a fifth of ICT's median edge made the dense skin round the
         # eyes fold everywhere: the outer corners ran 8-18 % IOD out along
         # the temple. The rig says the surface was searched smoothed.
-        for obj_path, ref_path in helpers.ict_textured_heads((7005,)):
+        for obj_path, ref_path in helpers.ict_heads((7005,)):
             head = helpers.import_obj(obj_path)
             co = helpers.collection_values(head.data.vertices, "co", 3, np.float64).reshape(-1, 3)
             size = np.linalg.norm(co.max(axis=0) - co.min(axis=0))
@@ -119,7 +119,7 @@ class SharedHeadTest(unittest.TestCase):
         # none of them: outer corners 12.6 % IOD in on the sample head at a
         # quarter, 18.5 % on ICT 1000 at a quarter, 16.2 % on ICT 1004 at a half.
         sample_obj, sample_ref = helpers.sample_head()
-        (ict_1000, ref_1000), (ict_1004, ref_1004) = helpers.ict_textured_heads((1000, 1004))
+        (ict_1000, ref_1000), (ict_1004, ref_1004) = helpers.ict_heads((1000, 1004))
         corners = ("eye_outer_L", "eye_outer_R", "eye_inner_L", "eye_inner_R")
         for obj_path, ref_path, ratio in ((sample_obj, sample_ref, 0.25), (ict_1000, ref_1000, 0.25),
                                           (ict_1004, ref_1004, 0.5)):

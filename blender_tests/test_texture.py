@@ -119,10 +119,10 @@ class SampleHeadTextureTest(unittest.TestCase):
 class SharedTexturedHeadsTest(unittest.TestCase):
     """ICT heads with painted textures (random skin, lip and brow colours)."""
 
-    def test_ict_textured_heads(self):
+    def test_ict_heads(self):
         module = native.get()
         worst = {}
-        for obj, ref_path in helpers.ict_textured_heads((9100, 9101, 9102)):
+        for obj, ref_path in helpers.ict_heads((9100, 9101, 9102)):
             m = module.read_obj(obj, load_images=True)
             result = module.detect_landmarks(m["vertices"], m["triangles"], uvs=m.get("corner_uvs"),
                                              triangle_materials=m["triangle_material"], images=m["images"])

@@ -104,7 +104,7 @@ def _head_path(name):
     if name == "ict_neutral":
         return helpers.shared_path("data", "ict_facekit", "neutral.obj"), "ict"
     if name.startswith("ict_") and name[4:].isdigit():
-        return helpers.ict_textured_heads([int(name[4:])])[0][0], "ict"
+        return helpers.ict_heads([int(name[4:])])[0][0], "ict"
     raise SystemExit("unknown head '%s': sample, scan, ict_neutral or ict_<seed>" % name)
 
 

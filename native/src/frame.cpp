@@ -45,6 +45,11 @@ struct Protrusion {
   Vec3 tip = Vec3::Zero();
 };
 
+// Whether two protrusions' tips are different features (kOtherFeature).
+bool other_features(const Protrusion& a, const Protrusion& b, double rms) {
+  return (a.tip - b.tip).norm() > kOtherFeature * rms;
+}
+
 // How far the extreme point along d stands out of the surface around it,
 // seen along d: the depth of an annulus around it, in the sector where it
 // falls away least. A nose falls away in every direction by a centimetre or
@@ -114,7 +119,7 @@ std::vector<Peak> protrusion_peaks(const Surroundings& around, const Vec3& a, co
   // the lip seen from the front, and yet it is the nose's best.
   auto beats = [&](int k, int other, bool tie) {
     const Protrusion &p = coarse[static_cast<size_t>(k)], &q = coarse[static_cast<size_t>((other + kCoarse) % kCoarse)];
-    return (q.tip - p.tip).norm() > kOtherFeature * rms || (tie ? p.score >= q.score : p.score > q.score);
+    return other_features(p, q, rms) || (tie ? p.score >= q.score : p.score > q.score);
   };
   std::vector<Peak> peaks;
   for (int k = 0; k < kCoarse; ++k) {
@@ -173,7 +178,7 @@ double up_vote(const std::vector<Vec3>& pts, const Vec3& tip, const Vec3& up, co
 const Peak& highest_rival(const std::vector<Peak>& peaks, const Peak& peak, const Vec3& up, double rms) {
   const Peak* highest = &peak;
   for (const Peak& p : peaks)
-    if ((p.p.tip - peak.p.tip).norm() > kOtherFeature * rms && p.d.dot(peak.d) >= std::cos(kRivalTurn) &&
+    if (other_features(p.p, peak.p, rms) && p.d.dot(peak.d) >= std::cos(kRivalTurn) &&
         up.dot(p.p.tip) > up.dot(highest->p.tip))
       highest = &p;
   return *highest;
@@ -340,7 +345,7 @@ HeadFrame detect_frame(const Mesh& mesh, const Topology& topo, const std::vector
     const std::vector<Peak> peaks = protrusion_peaks({midline, near_tip, rim, rim_reach}, a, b, rms);
     const Peak* chosen = peaks.empty() ? nullptr : &peaks.front();
     for (const Peak& p : peaks)
-      if (p.p.score > chosen->p.score && (p.p.tip - peaks.front().p.tip).norm() > kOtherFeature * rms) chosen = &p;
+      if (p.p.score > chosen->p.score && other_features(p.p, peaks.front().p, rms)) chosen = &p;
     // A real nose stands out by 0.1-0.2 of the head's radius; a ball or a
     // smooth blob by a few hundredths at most.
     if (!chosen || chosen->p.score / rms < kMinNoseProminence)

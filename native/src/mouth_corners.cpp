@@ -65,16 +65,15 @@ void find_mouth_corners(const SearchContext& ctx, Landmarks& out) {
       lines.back().insert(lines.back().end(), s.clusters[j].members.begin(), s.clusters[j].members.end());
     }
   }
+  std::vector<double> widths;
+  for (const std::vector<int>& line : lines) {
+    const Extent e = extent(line);
+    widths.push_back(e.hi - e.lo);
+  }
   std::vector<int> mouth;
   if (!lines.empty()) {
-    auto width = [&](const std::vector<int>& line) {
-      const Extent e = extent(line);
-      return e.hi - e.lo;
-    };
-    size_t widest = 0;
-    for (size_t k = 1; k < lines.size(); ++k)
-      if (width(lines[k]) > width(lines[widest])) widest = k;
-    mouth = std::move(lines[width(lines[0]) < kMuchNarrower * width(lines[widest]) ? widest : 0]);
+    const size_t widest = static_cast<size_t>(std::max_element(widths.begin(), widths.end()) - widths.begin());
+    mouth = std::move(lines[widths[0] < kMuchNarrower * widths[widest] ? widest : 0]);
   }
   if (mouth.empty()) {
     out[Landmark::mouth_corner_L] = out[Landmark::mouth_corner_R] = missing("no mouth line found below the nose");
