@@ -82,9 +82,12 @@ Eigen::Vector2d RadialRays::image(const Vec3& d) const {
 }
 
 std::pair<int, int> RadialRays::cell_at(const Eigen::Vector2d& q) const {
+  // (clamped before the cast: a box of rays all to one side, as a profile's,
+  // is a rounding error wide, and a triangle's image past it was a bin past
+  // INT_MAX, which cast to INT_MIN and so into the first bin, not the last)
   auto bin = [&](int i) {
     const double w = hi_[i] - lo_[i];
-    return w > 0 ? std::clamp(static_cast<int>(std::floor((q[i] - lo_[i]) / w * cells_)), 0, cells_ - 1) : 0;
+    return w > 0 ? static_cast<int>(std::clamp(std::floor((q[i] - lo_[i]) / w * cells_), 0.0, cells_ - 1.0)) : 0;
   };
   return {bin(0), bin(1)};
 }

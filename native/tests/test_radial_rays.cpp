@@ -13,6 +13,26 @@ std::vector<Eigen::Vector3i> rows(const Triangles& t, Eigen::Index offset = 0) {
   return out;
 }
 
+TEST(RadialRays, RaysInOnePlaneBesideTheOriginEachMeetAPlane) {
+  // A fan of rays all to one side of the origin (a profile beside the
+  // midline): their box is a rounding error wide, and the bin of a
+  // triangle's far edge once overflowed into the first bin, so most rays
+  // met nothing (2 of 21).
+  Mesh plane = flat_grid(20, 1.0);
+  plane.vertices.col(2).setConstant(1.0);
+  for (double side : {0.0, 0.013, -0.3}) {
+    SCOPED_TRACE(side);
+    std::vector<Vec3> directions;
+    for (int i = 0; i <= 20; ++i) directions.push_back(Vec3(side, -0.5 + 0.05 * i, 1).normalized());
+    const RadialRays rays(Vec3::Zero(), Vec3::UnitY(), Vec3::UnitZ(), plane.vertices, rows(plane.triangles), directions);
+    for (const Vec3& u : directions) {
+      const auto hit = rays.outermost(u);
+      ASSERT_TRUE(hit) << u.transpose();
+      EXPECT_NEAR(hit->distance * u.z(), 1.0, 1e-12);
+    }
+  }
+}
+
 TEST(RadialRays, EveryRayForwardsLeavesASphereAtItsChordsAndTheOuterOfTwo) {
   const Vec3 c(1, -2, 3);
   const Mesh inner = icosphere(1.0, 3, c), outer = icosphere(2.0, 2, c);
