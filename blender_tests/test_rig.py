@@ -201,6 +201,28 @@ class SharedHeadsRigTest(unittest.TestCase):
         for obj, _ in helpers.ict_heads((7301, 7320, 7822)):
             check_head(self, obj)
 
+    def test_untextured_identities_pass_and_their_brows_and_lips_lie_near(self):
+        # Without a texture the brows and the lips' centres are estimated.
+        # Placed by offsets from the eye corners alone the brows lay 13-25 %
+        # IOD off ICT's, 4-13 % too low and behind the brow ridge, and
+        # snapped onto the upper lid's skin: a blink on top of surprise
+        # folded 10043's lid (4 triangles) and 10065's (8). Carried out to
+        # the skin above the corners they lie 4 % IOD off on average. The
+        # lips' centres, offset from the mouth corners, lay 12 % off (behind
+        # the lips) and the jaw was cut through the corners' middle; from the
+        # midline's profile they lie 2 % off.
+        brows = ("brow_inner_L", "brow_inner_R", "brow_outer_L", "brow_outer_R")
+        lips = ("lip_upper_center", "lip_lower_center")
+        for obj, ref in helpers.ict_heads((10043, 10065), texture=False):
+            head = check_head(self, obj)
+            with open(ref) as f:  # (the OBJ's own coordinates, as the rig's)
+                reference = {k: np.asarray(v["xyz"], float) for k, v in json.load(f)["landmarks"].items() if v}
+            iod = np.linalg.norm(np.subtract(reference["eye_outer_L"], reference["eye_outer_R"]))
+            for names, tolerance in ((brows, 0.12), (lips, 0.08)):
+                for name in names:
+                    with self.subTest(head=head.name, landmark=name):
+                        self.assertLess(np.linalg.norm(head.point(name) - reference[name]) / iod, tolerance)
+
     def test_noisy_identities_close_their_eyes(self):
         # Noise of a twentieth of an edge (3e-4 of the head's size) tipped
         # single triangles across the lines between lid, eyeball and socket

@@ -14,6 +14,8 @@
 
 #include <cmath>
 
+#include "facerig/estimated_brows.hpp"
+
 namespace facerig {
 namespace {
 
@@ -21,6 +23,7 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kBone = 0.03;  // origins lie this far (in W) under the skin
 constexpr double kSlitMargin = 0.2;  // see add_side's bound
 constexpr double kSlitBand = 0.1;    // likewise
+constexpr double kTempleDepth = 0.1;  // see the depressor supercilii's bound
 
 Vec3 lerp(const Vec3& a, const Vec3& b, double t) { return a + t * (b - a); }
 
@@ -53,21 +56,9 @@ class Face {
     return or_else(s > 0 ? Landmark::nose_wing_L : Landmark::nose_wing_R, offset(s, 0.12, -0.03, -0.08),
                    "beside the nose tip");
   }
-  // A brow's inner end lies above its inner eye corner, give or take; one
-  // found nearer the midline than a quarter of that corner's distance from it (faint
-  // photo brows whose colour runs together over the glabella) would put both
-  // corrugators on the midline, so it counts as not found.
-  Vec3 brow_inner(int s) const {
-    const Landmark k = s > 0 ? Landmark::brow_inner_L : Landmark::brow_inner_R;
-    const bool plausible = !l_[k].found || s * get(k).x() > 0.25 * s * eye_inner(s).x();
-    return or_else(k, eye_inner(s) + offset(s, 0, 0.08, 0.02),
-                   plausible ? "above the inner eye corner" : "above the inner eye corner (the one found lies on the midline)",
-                   !plausible);
-  }
-  Vec3 brow_outer(int s) const {
-    return or_else(s > 0 ? Landmark::brow_outer_L : Landmark::brow_outer_R, eye_outer(s) + offset(s, 0.02, 0.07, 0),
-                   "above the outer eye corner");
-  }
+  // (the rig puts these on the skin first: with_estimated_brows)
+  Vec3 brow_inner(int s) const { return brow(s > 0 ? Landmark::brow_inner_L : Landmark::brow_inner_R, "inner"); }
+  Vec3 brow_outer(int s) const { return brow(s > 0 ? Landmark::brow_outer_L : Landmark::brow_outer_R, "outer"); }
   Vec3 lip_upper() const {
     return or_else(Landmark::lip_upper_center, mouth_centre() + offset(1, 0, 0.04, 0.03), "above the mouth's centre");
   }
@@ -75,6 +66,7 @@ class Face {
     return or_else(Landmark::lip_lower_center, mouth_centre() + offset(1, 0, -0.05, 0.02), "below the mouth's centre");
   }
   Vec3 world(const Vec3& local) const { return f_.world(local); }
+  Vec3 direction(const Vec3& local) const { return f_.world(local) - f_.nose; }
   // The plane through the mouth's corners and its slit's middle (between the
   // lip centres), its normal up; the corners' direction, half their
   // distance, and the lips' height (centre to centre).
@@ -88,7 +80,6 @@ class Face {
     if (n.norm() < 1e-6 * across.squaredNorm()) n = Vec3::UnitZ().cross(across);
     n.normalize();
     if (n.y() < 0) n = -n;
-    auto direction = [&](const Vec3& d) { return Vec3(f_.world(d) - f_.world(Vec3::Zero())); };
     return {world(middle), direction(n), direction(across.normalized()), 0.5 * across.norm(),
             (lip_upper() - lip_lower()).norm()};
   }
@@ -101,6 +92,11 @@ class Face {
     for (const auto& e : estimated_) known |= e == line;
     if (!known) estimated_.push_back(line);
     return estimate;
+  }
+  Vec3 brow(Landmark k, const char* corner) const {
+    const std::string how = std::string("above the ") + corner + " eye corner" +
+                            (l_[k].found ? " (the one found lies on the midline)" : "");
+    return or_else(k, proportional_brow(l_, f_, k), how.c_str(), !usable_brow(l_, f_, k));
   }
   const Landmarks& l_;
   const HeadFrame& f_;
@@ -282,6 +278,16 @@ void add_side(const Face& face, int s, std::vector<LinearMuscle>& out) {
   // 0.66 along the skin, 0.80 from here (0.70-0.73 from 0.06 W below the
   // brow, 0.82 from 0.14 W); strength 0.14, the artist's size.
   add("depressor_supercilii", bi + face.offset(s, -0.02, -0.12, 0), bm, {70, 1.6, 3.0, 0.14, 1.0});
+  // That cone is for the forehead; it would reach round the temple to
+  // behind the ear where the brows lie far apart or the bridge is long
+  // (ICT 9100_73, brows estimated: anger moved the skin behind the ear 0.17
+  // % IOD). Its pull fades out from kTempleDepth behind the outer brow over
+  // as much again.
+  LinearMuscle& m = out.back();
+  m.bound_point = face.world(bo - face.offset(s, 0, 0, kTempleDepth));
+  m.bound_normal = face.direction(Vec3::UnitZ());
+  m.bound_across = face.direction(Vec3::UnitX());
+  m.bound_band = kTempleDepth * face.w();
 }
 
 SphincterMuscle sphincter(const Face& face, const std::string& name, const Vec3& centre, const Vec3& across,
@@ -353,9 +359,7 @@ FaceMuscles place_face_muscles(const Landmarks& landmarks, const HeadFrame& f) {
     LandmarkPoint& p = out.placed[k];
     const Vec3 at = face.world(local);
     if (p.found && (p.position - at).norm() <= 1e-12 * face.w()) return;
-    p.found = true;
-    p.position = at;
-    p.reason = "estimated";
+    p = estimated_at(at);
   };
   for (int s : {+1, -1}) {
     put(s > 0 ? Landmark::ear_root_L : Landmark::ear_root_R, face.ear_root(s));

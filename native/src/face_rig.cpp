@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "facerig/estimated_brows.hpp"
+#include "facerig/estimated_lips.hpp"
 #include "facerig/even_out.hpp"
 #include "facerig/geometry.hpp"
 #include "facerig/mirror_landmarks.hpp"
@@ -126,7 +128,9 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
   const double edge = median_edge_length(mesh, topo, skin);
   const ExactMirror mirror = exact_mirror(mesh, topo, skin, frame, edge);
   const Landmarks eyes_whole = with_eye_corners(landmarks, frame, rig.notes);
-  const Landmarks used = mirror.found ? mirror_averaged(eyes_whole, mirror) : eyes_whole;
+  const Landmarks shaped = with_estimated_lips(mesh, skin, with_estimated_brows(mesh, skin, eyes_whole, frame, rig.notes),
+                                               frame, rig.notes);
+  const Landmarks used = mirror.found ? mirror_averaged(shaped, mirror) : shaped;
   rig.frame = mirror.found ? mirrored_frame(frame, mirror) : frame;
   if (mirror.found)
     rig.notes.push_back("the skin is mirror-symmetric: landmark pairs averaged with their mirror images, the frame "
@@ -144,11 +148,7 @@ FaceRig build_face_rig(const Mesh& mesh, const Landmarks& landmarks, const HeadF
                                  &rig.jaw, &rig.eyelids);
   rig.landmarks = rig.muscles.muscles.placed;
   for (const auto& [k, h] : {std::pair{Landmark::jaw_hinge_L, rig.jaw.hinge_L}, std::pair{Landmark::jaw_hinge_R, rig.jaw.hinge_R}})
-    if (!rig.landmarks[k].found) {
-      rig.landmarks[k].found = true;
-      rig.landmarks[k].position = h;
-      rig.landmarks[k].reason = "estimated";
-    }
+    if (!rig.landmarks[k].found) rig.landmarks[k] = estimated_at(h);
   // Eyeballs stay, and the jaw's rigid parts already move with it.
   std::vector<char> still(static_cast<size_t>(topo.part_count), 0);
   for (const Eyelid* lid : {&rig.eyelids.left, &rig.eyelids.right})

@@ -107,6 +107,15 @@ std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices) 
   return out;
 }
 
+std::vector<Eigen::Vector3i> triangles_within(const Mesh& mesh, const std::vector<char>& mask) {
+  std::vector<Eigen::Vector3i> out;
+  for (Eigen::Index t = 0; t < mesh.triangles.rows(); ++t) {
+    const Eigen::Vector3i c = mesh.triangles.row(t).transpose();
+    if (mask[c[0]] && mask[c[1]] && mask[c[2]]) out.push_back(c);
+  }
+  return out;
+}
+
 bool faces_back(const Points& rest, const Points& x, const Eigen::Vector3i& c) {
   const Vec3 before = triangle_normal(rest, c);
   return before.squaredNorm() > 0 && before.dot(triangle_normal(x, c)) <= 0;

@@ -90,11 +90,7 @@ Landmarks with_eye_corners(const Landmarks& l, const HeadFrame& f, std::vector<s
     const Eye &eye = eyes[side], &other = eyes[1 - side];
     if (whole(eye) || !whole(other)) continue;
     for (const auto& [to, from] : {std::pair{eye.inner, other.inner}, std::pair{eye.outer, other.outer}}) {
-      out[to].found = true;
-      out[to].position = reflect(l[from].position, mid_plane);
-      out[to].vertex = -1;
-      out[to].confidence = 0;
-      out[to].reason = "estimated";
+      out[to] = estimated_at(reflect(l[from].position, mid_plane));
     }
     notes.push_back(std::string("the ") + eye.name + " eye's corners were mirrored from the " + other.name +
                     " eye's (missing, or found closer together than " +

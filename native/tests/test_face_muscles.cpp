@@ -212,6 +212,23 @@ TEST(FaceMuscles, TheDepressorSuperciliiLowersTheBrowAndDrawsItIn) {
   }
 }
 
+TEST(FaceMuscles, TheBrowDepressorStopsShortOfTheTemple) {
+  // Its cone, wide and long for the forehead, would reach round the temple
+  // to behind the ear (ICT 9100_73 with its brows estimated): the brow and
+  // the forehead over it move, the side of the head behind them does not.
+  const Landmarks l = face_landmarks();
+  const HeadFrame f = frame();
+  LinearMuscle m = placed_linear("depressor_supercilii_L");
+  m.along_skin = 0;  // (straight: no skin's normals here)
+  const Vec3 brow = l[Landmark::brow_outer_L].position, behind = brow - 0.25 * f.width * f.front;
+  LinearMuscle unbound = m;
+  unbound.bound_normal = Vec3::Zero();
+  Points at(2, 3);
+  at << brow.transpose(), behind.transpose();
+  EXPECT_EQ(linear_field(unbound, at).vertices, (std::vector<int>{0, 1}));
+  EXPECT_EQ(linear_field(m, at).vertices, (std::vector<int>{0}));
+}
+
 TEST(FaceMuscles, TheLipsOwnMusclesStopAtTheSlit) {
   // The upper lip's muscles leave the lower lip's centre still, the lower
   // lip's the upper's; both reach past the slit by its corners, where the
@@ -225,7 +242,8 @@ TEST(FaceMuscles, TheLipsOwnMusclesStopAtTheSlit) {
   };
   std::set<std::string> bound;
   for (const LinearMuscle& x : m.linear) {
-    if (x.bound_normal.squaredNorm() == 0) continue;
+    // (the brow depressor's bound is the temple's: its own test)
+    if (x.bound_normal.squaredNorm() == 0 || x.name.find("depressor_supercilii") == 0) continue;
     bound.insert(x.name.substr(0, x.name.size() - 2));
     const bool of_upper = reaches(x, upper);
     EXPECT_NE(of_upper, reaches(x, lower)) << x.name;

@@ -42,6 +42,10 @@ struct LandmarkPoint {
   std::string reason;     // why it is missing, when !found
 };
 
+// A landmark the rig estimated at `position` (no vertex, no confidence,
+// reason "estimated").
+inline LandmarkPoint estimated_at(const Vec3& position) { return {true, -1, position, 0, "estimated"}; }
+
 struct Landmarks {
   std::array<LandmarkPoint, kLandmarkCount> points;
   LandmarkPoint& operator[](Landmark l) { return points[static_cast<int>(l)]; }

@@ -36,6 +36,10 @@ struct Mesh {
 // The positions of the given vertices (for point queries such as SpatialGrid).
 std::vector<Vec3> positions(const Mesh& mesh, const std::vector<int>& vertices);
 
+// The triangles (corner triples) whose three corners all lie in `mask` (one
+// entry per vertex): a part's own surface, such as the skin's.
+std::vector<Eigen::Vector3i> triangles_within(const Mesh& mesh, const std::vector<char>& mask);
+
 // The triangle with corners c (rows of x): its normal, twice its area long.
 // (inline: the fold tests ask for it hundreds of thousands of times a rig)
 inline Vec3 triangle_normal(const Points& x, const Eigen::Vector3i& c) {
