@@ -24,7 +24,7 @@ inter-ocular distance (IOD, outer eye corners):
   still        back of the head, ears and neck move < 0.1 % IOD in every preset
   eyes_still   the eyeballs (separate parts with a third or more of their
                vertices inside an eye's fitted eyeball sphere, and half within
-               1.05 of its radius) do not move in any preset
+               1.1 of its radius) do not move in any preset
   no_flip      no skin triangle turns over in any preset
   blink_during (only with --with-blink) every expression with a full blink
                on top still closes the lids (<= 1 % IOD) and folds nothing
@@ -366,7 +366,7 @@ def check_still(h):
 
 def eyeball_vertices(h):
     """The vertices of the separate parts that lie in an eye's fitted eyeball
-    sphere: a third or more of their vertices inside it, half within 1.05 of
+    sphere: a third or more of their vertices inside it, half within 1.1 of
     its radius (the sclera, the iris and what bulges a little past the
     sphere; not lash cards or shells along the lid margins)."""
     out = np.zeros(len(h.rest), bool)
@@ -377,7 +377,7 @@ def eyeball_vertices(h):
         r = np.linalg.norm(h.rest - np.asarray(lid["centre"], float), axis=1) / lid["radius"]
         for p in np.unique(h.part[~h.skin]):
             mine = h.part == p
-            if np.mean(r[mine] < 1.0) >= 1 / 3 and np.median(r[mine]) <= 1.05:
+            if np.mean(r[mine] < 1.0) >= 1 / 3 and np.median(r[mine]) <= 1.1:
                 out |= mine
     return out
 

@@ -192,19 +192,26 @@ Points rows(const Points& all, const std::vector<int>& idx) {
 }
 
 // Whether a part lies in the eyeball as its sclera and iris do: a third or
-// more of its vertices inside the sphere, half within 1.05 of its radius.
+// more of its vertices inside the sphere, half within kInEyeball of its
+// radius.
 // Why: on half the ICT identities the sclera or the iris bulges past the
 // fitted eye patch's sphere by more than a tenth (to 1.11-1.19 of its
 // radius: the cornea; their own centres lie 0.2-0.3 radii off the patch's),
 // so they were taken for parts lying on the skin and followed it: a blink
 // dragged the eyeball's front along by up to 16 % IOD, and it showed
 // through the closed lids (ICT 7200: 80 of its vertices). Lash cards and
-// shells along the lid margins lie outside.
+// shells along the lid margins lie outside. At 1.05 ICT's outer eye shell
+// (a whole sphere, 770 vertices, set forwards of the patch's: median 1.03-
+// 1.06 radii) was left out on 3 of 300 identities (9000_12, 9300_1 and
+// 9300_62's right eyes) and moved with the blink, by 6.9 % IOD; over those
+// heads and the shared ones no part that is no eyeball's has a third of
+// its vertices inside and half within 1.15.
+constexpr double kInEyeball = 1.1;
 bool lies_in_eyeball(const Mesh& mesh, const std::vector<int>& part, const Eyelid& lid) {
   std::vector<double> r;
   for (int v : part) r.push_back((mesh.vertices.row(v).transpose() - lid.centre).norm() / lid.radius);
   const auto inside = std::count_if(r.begin(), r.end(), [](double x) { return x < 1.0; });
-  return !r.empty() && 3 * inside >= static_cast<long>(r.size()) && median(r) <= 1.05;
+  return !r.empty() && 3 * inside >= static_cast<long>(r.size()) && median(r) <= kInEyeball;
 }
 
 // The eyeball: the largest sphere-like part (radius 0.3-0.9 of the corner

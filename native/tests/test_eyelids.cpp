@@ -199,6 +199,11 @@ TEST(Eyelids, AnEyeballBulgingPastTheFittedSphereIsStillTheEye) {
   Eye e = plain;
   const int sclera_first = static_cast<int>(e.mesh.vertices.rows());
   e.mesh = combine(e.mesh, icosphere(0.95, 3, Vec3(0, 0, 0.2)));
+  // An outer shell set farther forwards, half of it beyond 1.07 radii (ICT's
+  // outer eye shell lies at a median 1.03-1.06; at 1.05 three identities in
+  // 300 left it out, and it moved with the blink)
+  const int shell_first = static_cast<int>(e.mesh.vertices.rows());
+  e.mesh = combine(e.mesh, icosphere(0.9, 2, Vec3(0, 0, 0.58)));
   const int cap_first = static_cast<int>(e.mesh.vertices.rows());
   Mesh cap = front_cap(icosphere(1.05, 3), 0.8);
   cap.vertices.col(2) *= 1.08;  // (a shell, not modelled on a sphere)
@@ -212,6 +217,7 @@ TEST(Eyelids, AnEyeballBulgingPastTheFittedSphereIsStillTheEye) {
   };
   EXPECT_TRUE(has(e.eyeball_first));
   EXPECT_TRUE(has(sclera_first));
+  EXPECT_TRUE(has(shell_first));
   EXPECT_FALSE(has(cap_first));
   for (int v : lid.vertices) EXPECT_TRUE(e.skin[v]);  // (the rig keeps the eye's parts still, not following the lids)
 }
