@@ -31,9 +31,12 @@ constexpr double kLipReach = 0.06;  // each lip's crest within this of the slit
 // 0.006 (0.000, -0.001, 0.003); lower 0.016, 0.008 (-0.005, 0.028, 0.025).
 constexpr double kUpperBorder = 0.006, kLowerBorder = 0.016;
 constexpr double kRayDepth = 0.5;  // the rays start this far behind the corners
-// The profile runs this far beside the midline: a mirrored mesh's seam runs
-// along the midline's edges, and a ray along an edge slips between its two
-// triangles (on ICT's heads two rays in three met no skin).
+// The profile runs this far beside the midline, not on it: a mirrored
+// mesh's seam runs along the midline's edges, where a ray could slip between
+// two triangles. (The misses first seen there, two rays in three on ICT's
+// heads, were RadialRays' bin overflow, since mended; on the midline itself
+// every ray met skin on six heads, ICT, MakeHuman, the scan, the mask, the
+// sample head.)
 constexpr double kAside = 0.002;
 
 struct Sample {
@@ -68,15 +71,13 @@ Landmarks with_estimated_lips(const Mesh& mesh, const std::vector<char>& skin, c
       0.5 * (f.local(l[Landmark::mouth_corner_L].position) + f.local(l[Landmark::mouth_corner_R].position)) / w;
   const Vec3 origin = f.world(w * Vec3(kAside, mouth.y(), mouth.z() - kRayDepth));
   std::vector<Vec3> directions;
-  std::vector<double> heights;
+  std::vector<Sample> profile;  // (a ray that meets skin gives its sample the hit's own height)
   for (double y = mouth.y() + kProfileUp; y >= mouth.y() - kProfileDown; y -= kStep) {
-    heights.push_back(y);
+    profile.emplace_back().y = y;
     directions.push_back((f.world(w * Vec3(kAside, y, mouth.z())) - origin).normalized());
   }
   const RadialRays rays(origin, f.up, f.front, mesh.vertices, triangles_within(mesh, skin), directions);
-  std::vector<Sample> profile(directions.size());
   for (size_t i = 0; i < directions.size(); ++i) {
-    profile[i].y = heights[i];
     if (const std::optional<RadialHit> hit = rays.outermost(directions[i])) {
       profile[i].at = origin + hit->distance * directions[i];
       const Vec3 q = f.local(profile[i].at) / w;
